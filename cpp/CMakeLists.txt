@@ -18,6 +18,7 @@ option(TETCAST_CACHE_STUDY "Cache-study build: EVF-Ray's kernel steps as separat
 option(TETCAST_PERF_INJECTION "Perf-gate self-test build: TETCAST_INJECT_SLOWDOWN adds work per segment" OFF)
 
 add_compile_options(-Wall -Wextra)
+include(cmake/isa_level.cmake)
 if(TETCAST_PERF_INJECTION)
   add_compile_definitions(TETCAST_PERF_INJECTION=1)
 endif()
@@ -62,7 +63,7 @@ endif()
 
 # The git commit of the build, refreshed at every build (see cmake/build_info.cmake).
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
-set(TETCAST_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}")
+set(TETCAST_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}} ${TETCAST_ARCH_FLAG}")
 set(BUILD_INFO_CPP ${CMAKE_BINARY_DIR}/generated/build_info.cpp)
 add_custom_target(tetcast_build_info ALL
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DOUTPUT=${BUILD_INFO_CPP}

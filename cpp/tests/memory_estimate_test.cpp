@@ -56,6 +56,28 @@ INSTANTIATE_TEST_SUITE_P(Registry, MemoryEstimateOf, ::testing::ValuesIn(Availab
                            return s;
                          });
 
+// evfray-fast keeps no per-frame copy of the mesh (vertices transformed in place, no face
+// parameters): its estimate counts only the visible-face list, so it stays close to what it tracks.
+TEST(MemoryEstimate, EvfRayFastCountsOnlyItsVisibleFacesPerFrame) {
+  const Mesh mesh = MakeSynthMesh("delaunay");
+  const Scene scene = SceneFromYaml("camera: {azimuth: 25, elevation: 35}\nimage: {width: 256, height: 256}\n");
+  const RendererOptions options = RendererOptions::FromScene(scene);
+  auto r = MakeRenderer("evfray-fast", options);
+  const auto integrator = MakeIntegrator(scene.integrator, scene.tf, scene.source);
+  r->Prepare(mesh);
+  const FrameInput frame = MakeFrameInput(scene, mesh, *integrator);
+  const MemoryEstimate e = EstimateFrameMemory("evfray-fast", options, r->Memory(), mesh, frame.view);
+  EXPECT_LE(e.frame_mesh, r->Memory().Peak("boundary_faces")) << e.Describe();
+  Image image(frame.view.width, frame.view.height);
+  FrameStats stats;
+  r->PrepareFrame(frame);
+  r->Render(frame, image, stats);
+  EXPECT_GE(e.frame_mesh, r->Memory().Peak("visible_faces"));
+  const std::size_t actual = r->Memory().TotalPeak() + image.Bytes();
+  EXPECT_GE(e.Total(), actual) << e.Describe();
+  EXPECT_LE(e.Total(), 2 * actual) << e.Describe();
+}
+
 TEST(MemoryEstimate, FootprintIsTheProjectedRectangleAndNothingOutsideTheView) {
   const Mesh mesh = MakeSynthMesh("box");
   const Scene inside = SceneFromYaml("camera: {direction: [0, 0, -1], up: [0, 1, 0]}\nimage: {width: 100, height: 100}\n");

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/mul_add.h"
 #include "core/parallel.h"
 #include "integrate/psi_integrator.h"
 #include "integrate/thesis_integrator.h"
@@ -174,7 +175,8 @@ class EvfRayFastRenderer final : public Renderer {
     const ScreenVertex<Real>& lo = u_low ? U : M;
     const ScreenVertex<Real>& hi = u_low ? M : U;
     const Real dx = hi.x - lo.x, dy = hi.y - lo.y;
-    Real e = dx * (py - lo.y) - dy * (px - lo.x);
+    // Fused on FMA builds: the same canonical expression in every tet, so still watertight.
+    Real e = MulAdd(dx, py - lo.y, -(dy * (px - lo.x)));
     if (e == 0) [[unlikely]] e = Tie(dx, dy, n);
     return u_low ? e : -e;
   }
@@ -293,8 +295,8 @@ class EvfRayFastRenderer final : public Renderer {
       Real z_out = z_in, t_out = t_in;
       if (sum > 0) [[likely]] {
         const Real inv = Real(1) / sum;
-        z_out = (wa * A.z + wb * B.z + wc * C.z) * inv;
-        t_out = (wa * A.t + wb * B.t + wc * C.t) * inv;
+        z_out = MulAdd(wa, A.z, MulAdd(wb, B.z, wc * C.z)) * inv;
+        t_out = MulAdd(wa, A.t, MulAdd(wb, B.t, wc * C.t)) * inv;
       } else {
         ++n.no_weight;
       }
@@ -302,7 +304,7 @@ class EvfRayFastRenderer final : public Renderer {
       // Rounding at a sliver can put the exit a hair before the entry: no segment, no step back.
       if (z_out > z_in) {
         const typename Policy::Sample s_out = policy.At(t_out);
-        acc.Add(policy.Segment(s_in, s_out, double(z_out - z_in) * length_scale));
+        Composite(acc, policy.Segment(s_in, s_out, double(z_out - z_in) * length_scale));
         s_in = s_out;
         z_in = z_out;
       }

@@ -10,9 +10,11 @@
 #include <limits>
 #include <vector>
 
+#include "core/mul_add.h"
 #include "integrate/integrator.h"
 #include "integrate/psi_integrator.h"
 #include "integrate/thesis_integrator.h"
+#include "render/ray_accumulator.h"
 #include "scene/transfer_function.h"
 
 namespace tetcast::evffast {
@@ -51,7 +53,8 @@ class TfSampler {
     const Piece* q = &pieces_[grid_[static_cast<int>(t * kGrid)]];
     while (q->t_next <= t) ++q;
     const double u = t - q->t0;
-    return {q->v.r + u * q->slope.r, q->v.g + u * q->slope.g, q->v.b + u * q->slope.b, q->v.tau + u * q->slope.tau};
+    return {MulAdd(u, q->slope.r, q->v.r), MulAdd(u, q->slope.g, q->v.g), MulAdd(u, q->slope.b, q->v.b),
+            MulAdd(u, q->slope.tau, q->v.tau)};
   }
 
  private:
@@ -66,28 +69,30 @@ class TfSampler {
 
 // exp(-x) for x >= 0, inline (glibc's exp is a call and twice the instructions here): x = k ln2 + r
 // with |r| <= ln2 / 2, exp(-r) by its Taylor polynomial to degree 11 (relative error < 1e-14),
-// times 2^-k built in the exponent bits. Underflows to 0 beyond x = 700; NaN stays NaN.
+// times 2^-k built in the exponent bits. Horner's steps are fused multiply-adds on FMA builds. Underflows to 0 beyond x = 700; NaN stays NaN.
 [[gnu::always_inline]] inline double ExpMinus(double x) {
   if (!(x < 700)) return x == x ? 0.0 : x;
   constexpr double kRound = 6755399441055744.0;  // 1.5 * 2^52: adding it rounds to an integer
-  const double k = (x * 1.4426950408889634 + kRound) - kRound;
-  const double r = (k * 0.6931471803691238 - x) + k * 1.9082149292705877e-10;  // -x + k ln2, two parts
+  const double k = MulAdd(x, 1.4426950408889634, kRound) - kRound;
+  const double r = MulAdd(k, 1.9082149292705877e-10, MulAdd(k, 0.6931471803691238, -x));  // -x + k ln2, two parts
   double p = 1.0 / 39916800;
-  p = p * r + 1.0 / 3628800;
-  p = p * r + 1.0 / 362880;
-  p = p * r + 1.0 / 40320;
-  p = p * r + 1.0 / 5040;
-  p = p * r + 1.0 / 720;
-  p = p * r + 1.0 / 120;
-  p = p * r + 1.0 / 24;
-  p = p * r + 1.0 / 6;
-  p = p * r + 0.5;
-  p = p * r + 1.0;
-  p = p * r + 1.0;
+  for (const double c : {1.0 / 3628800, 1.0 / 362880, 1.0 / 40320, 1.0 / 5040, 1.0 / 720, 1.0 / 120, 1.0 / 24,
+                         1.0 / 6, 0.5, 1.0, 1.0})
+    p = MulAdd(p, r, c);
   const int64_t bits = (int64_t(1023) - static_cast<int64_t>(k)) << 52;
   double scale;
   std::memcpy(&scale, &bits, sizeof scale);
   return p * scale;
+}
+
+// RayAccumulator::Add, with fused multiply-adds on FMA builds.
+[[gnu::always_inline]] inline void Composite(RayAccumulator& acc, const SegmentColor& s) {
+  TETCAST_INJECTED_WORK();
+  const double w = 1 - acc.a;
+  acc.r = MulAdd(w, s.r, acc.r);
+  acc.g = MulAdd(w, s.g, acc.g);
+  acc.b = MulAdd(w, s.b, acc.b);
+  acc.a = MulAdd(w, s.a, acc.a);
 }
 
 // Segment policies: Sample is what is kept of a segment end.
@@ -119,7 +124,7 @@ struct PsiSegment {
     const double gf = df * pb * inv, gb = db * pf * inv;
     const double psi = nearest ? table->Nearest(gf, gb) : table->Bilinear(gf, gb);
     const double wf = 1 - psi, wb = psi - zeta;
-    return {f.r * wf + b.r * wb, f.g * wf + b.g * wb, f.b * wf + b.b * wb, alpha};
+    return {MulAdd(f.r, wf, b.r * wb), MulAdd(f.g, wf, b.g * wb), MulAdd(f.b, wf, b.b * wb), alpha};
   }
 };
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "render/evfray_fast_model.h"
 #include "render/pixel_entry_lists.h"
 #include "render/ray_accumulator.h"
 #include "render/run_compositor.h"
@@ -117,6 +118,11 @@ MemoryEstimate EstimateFrameMemory(const std::string& algorithm, const RendererO
   // sorted vertices) are at most about twice the view-independent ones (Bunyk's face parameters
   // in double precision come closest).
   e.frame_mesh = 2 * e.prepared;
+  // evfray-fast transforms its vertices in place (vert_list is part of `prepared`) and keeps no
+  // face parameters: its only per-frame mesh structure is the list of visible faces, an index per
+  // boundary face at most. (The general bound above was 2.5x its tracked bytes on post at 512.)
+  if (algorithm == "evfray-fast")
+    e.frame_mesh = prepared.Peak("boundary_faces") / sizeof(evffast::BoundaryFace) * sizeof(uint32_t);
   e.framebuffer = f.image_pixels * sizeof(Pixel);
   // WriteNpy builds the float array and then the file's bytes; WritePng an 8-bit copy and its encoding.
   e.outputs = (npy ? 2 * f.image_pixels * 4 * sizeof(float) : 0) + (png ? f.image_pixels * 8 : 0);
