@@ -142,7 +142,7 @@ bench-compare:
 .PHONY: performance
 performance: build
 	$(call say,performance: configs/performance.yaml into results/tables/performance.csv/.md/.tex)
-	$(SNAKEMAKE) --configfile configs/performance.yaml --cores $(JOBS) results/tables/performance.csv
+	$(SNAKEMAKE) --configfile configs/performance.yaml --cores $(JOBS) results/tables/performance.csv results/tables/performance_summary.csv
 
 # Lint, a dry run of every config and a real run of the CI config, each into an empty scratch results
 # directory (so that the whole job graph is checked, and results/ is left alone).

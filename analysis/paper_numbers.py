@@ -47,7 +47,12 @@ PAPER_TABLES = {
     "evf_vs_teste": "EVF-Ray against Teste",
     "papi": "PAPI counters",
     "claims": "Claims",
+    "performance_summary": "Performance on the authors' scene",
 }
+# Tables of stages that run from a config of their own (`make performance`): shown when the results
+# directory has them, whatever the config of the paper's run (their rows carry their own provenance),
+# else a gap saying what makes them.
+OPTIONAL_TABLES = {"performance_summary": "run `make performance` (configs/performance.yaml)"}
 PAPER_FIGURES = {
     "fig_7_1": "Figure 7.1",
     "fig_7_2": "Figure 7.2",
@@ -220,6 +225,34 @@ def size_numbers(tables_dir: Path, tables: Iterable[str]) -> dict[str, Value]:
     return {"run.sizes": ", ".join(str(s) for s in sorted(sizes))}
 
 
+PERFORMANCE_KEYS = {  # key: column of tables/performance_summary.csv
+    "fast.vs_authors": "evfray-fast_vs_authors",
+    "fast.msteps": "evfray-fast_msteps_per_s",
+    "fast.ir_per_step": "evfray-fast_ir_per_step",
+    "fast.bytes_ratio": "evfray-fast_bytes_ratio",
+    "fast.speedup": "evfray-fast_t2_speedup",
+    "evfray.vs_authors": "evfray_vs_authors",
+    "evfray.vs_vtk_bunyk": "evfray_vs_vtk_bunyk",
+    "evfray.speedup": "evfray_t2_speedup",
+}
+
+
+def performance_numbers(tables_dir: Path) -> dict[str, Value]:
+    """``perf.<key>.min`` and ``.max`` over the datasets and sizes of the performance summary."""
+    path = tables_dir / "performance_summary.csv"
+    out: dict[str, Value] = {}
+    rows = _read_csv(path) if path.is_file() else []
+    for key, col in PERFORMANCE_KEYS.items():
+        vals = [v for v in (_float(r.get(col)) for r in rows) if v is not None]
+        for end, pick in (("min", min), ("max", max)):
+            if vals:
+                out[f"perf.{key}.{end}"] = _fmt(pick(vals), 1 if key.endswith(("msteps", "ir_per_step")) else 2)
+            else:
+                out[f"perf.{key}.{end}"] = Missing(f"not in the results: {OPTIONAL_TABLES['performance_summary']}"
+                                                   if not rows else f"no {col} in {path.name}")
+    return out
+
+
 def mesh_numbers(meshes_dir: Path) -> dict[str, Value]:
     infos = sorted(meshes_dir.glob("*.info.json")) if meshes_dir.is_dir() else []
     if not infos:
@@ -246,13 +279,16 @@ def collect(results: Path, tables: Iterable[str], figures: Iterable[str]) -> tup
     numbers |= mesh_numbers(results / "meshes")
     numbers |= cache_numbers(results / "valgrind")
     numbers |= size_numbers(tables_dir, tables)
+    numbers |= performance_numbers(tables_dir)
     numbers["run.tables"] = str(len(tables))
     numbers["run.figures"] = str(len(figures))
 
     table_files: dict[str, Value] = {}
     for t in PAPER_TABLES:
         path = tables_dir / f"{t}.tex"
-        if t not in tables:
+        if t in OPTIONAL_TABLES and t not in tables:
+            table_files[t] = str(path.resolve()) if path.is_file() else Missing(f"not in the results: {OPTIONAL_TABLES[t]}")
+        elif t not in tables:
             table_files[t] = Missing(NOT_IN_CONFIG)
         elif not path.is_file():
             table_files[t] = Missing(f"the config asks for it, but {path} is missing")

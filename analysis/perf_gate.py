@@ -122,7 +122,19 @@ def tool_versions(tetcast: str) -> dict[str, str]:
             return subprocess.run(cmd, capture_output=True, text=True).stdout.strip().splitlines()[0]
         except (OSError, IndexError):
             return "unknown"
-    return {"valgrind": first_line(["valgrind", "--version"]), "compiler": first_line(["c++", "--version"])}
+    def build_flags() -> str:
+        # The ISA level (cpp/cmake/isa_level.cmake) moves every count, as a compiler change does.
+        try:
+            out = subprocess.run([tetcast, "version"], capture_output=True, text=True).stdout
+        except OSError:
+            return "unknown"
+        for line in out.splitlines():
+            key, _, value = line.partition(" ")
+            if key == "flags":
+                return value.strip()
+        return "unknown"
+    return {"valgrind": first_line(["valgrind", "--version"]), "compiler": first_line(["c++", "--version"]),
+            "build_flags": build_flags()}
 
 
 def compare(current: dict[str, dict], baseline: dict[str, dict], threshold: float) -> tuple[bool, str, list[str]]:

@@ -15,6 +15,7 @@ Outputs, under the results directory:
   performance/time/<dataset>-<size>-t<threads>.json   Google Benchmark's JSON of one process
   performance/ir/<dataset>-<algorithm>.json           Ir, steps and the metrics of one Callgrind run
   tables/performance.{csv,md,tex}
+  tables/performance_summary.{csv,md,tex}   the paper's view: evfray and evfray-fast per dataset and size
 A measurement that is absent (a renderer that refused, a run that failed) is an empty cell with
 the reason in ``missing_reason``, never 0.
 """
@@ -96,7 +97,8 @@ def ir_path(results: str, dataset: str, algorithm: str) -> str:
 
 
 def table_paths(results: str) -> list[str]:
-    return [os.path.join(results, "tables", f"performance.{ext}") for ext in ("csv", "md", "tex")]
+    return [os.path.join(results, "tables", f"{stem}.{ext}") for stem in ("performance", "performance_summary")
+            for ext in ("csv", "md", "tex")]
 
 
 def targets(p: PerformanceSettings, results: str) -> list[str]:
@@ -276,6 +278,46 @@ def build_table(p: PerformanceSettings, time_files: Sequence[str], ir_files: Seq
     return df.sort_values(["dataset", "size", "threads", "algorithm"]).reset_index(drop=True)
 
 
+# The paper's view: the faithful and the tuned EVF-Ray against the reference points of issue 8.
+SUMMARY_FAITHFUL, SUMMARY_TUNED = "evfray", "evfray-fast"
+
+
+def summary_table(p: PerformanceSettings, df: pd.DataFrame) -> pd.DataFrame:
+    """One row per (dataset, size): the authors' time, then ``evfray`` and ``evfray-fast`` on one
+    thread (seconds and the ratio to the authors' code; evfray also to VTK's Bunyk), evfray-fast's
+    tet steps per second, instructions per step, bytes over the yardstick, its two-thread time and
+    speedup. The highest thread count measured stands for "two threads". Empty where not measured."""
+    if df.empty:
+        return pd.DataFrame()
+    top = max(p.threads)
+
+    def cell(g: pd.DataFrame, algo: str, threads: int, col: str) -> Any:
+        r = g[(g["algorithm"] == algo) & (g["threads"] == threads)]
+        if r.empty or col not in r.columns or pd.isna(r.iloc[0][col]):
+            return None
+        return r.iloc[0][col]
+
+    rows = []
+    for (dataset, size), g in df.groupby(["dataset", "size"], sort=True):
+        f, t = SUMMARY_FAITHFUL, SUMMARY_TUNED
+        rows.append({
+            "dataset": dataset, "size": int(size),
+            "authors_s": p.reference.get("authors", {}).get(dataset, {}).get(int(size)),
+            f"{f}_s": cell(g, f, 1, "frame_s"), f"{f}_vs_authors": cell(g, f, 1, "vs_authors"),
+            f"{f}_vs_vtk_bunyk": cell(g, f, 1, "vs_vtk_bunyk"),
+            f"{t}_s": cell(g, t, 1, "frame_s"), f"{t}_vs_authors": cell(g, t, 1, "vs_authors"),
+            f"{t}_msteps_per_s": cell(g, t, 1, "msteps_per_s"), f"{t}_ir_per_step": cell(g, t, 1, "ir_per_step"),
+            f"{t}_bytes_ratio": cell(g, t, 1, "bytes_ratio"),
+            f"{t}_t{top}_s": cell(g, t, top, "frame_s"), f"{t}_t{top}_speedup": cell(g, t, top, "speedup"),
+            f"{f}_t{top}_speedup": cell(g, f, top, "speedup"),
+        })
+    out = pd.DataFrame(rows)
+    # Rounded for reading: these are medians of a few noisy repetitions (the full table keeps all digits).
+    digits = {c: (3 if c.endswith("_s") else 1 if c.endswith(("msteps_per_s", "ir_per_step")) else 2)
+              for c in out.columns if c not in ("dataset", "size")}
+    return out.round(digits)
+
+
 def write_performance_table(df: pd.DataFrame, stem: str) -> None:
     tables.write_table(df, stem, caption="Frame time, tet steps per second, instructions per step and bytes on the "
                        "authors' scene (peer-vfray); ratios to evfray, to the authors' code and to one thread",
@@ -288,5 +330,12 @@ def make_table(p: PerformanceSettings, time_files: Sequence[str], ir_files: Sequ
     log the whole table."""
     df = build_table(p, list(time_files), list(ir_files), provenance)
     write_performance_table(df, csv[: -len(".csv")])
+    summary = summary_table(p, df)
+    tables.write_table(summary, os.path.join(os.path.dirname(csv), "performance_summary"),
+                       caption="EVF-Ray as published (evfray) and tuned (evfray-fast) on the authors' scene "
+                       "(peer-vfray) against the authors' own code: one-thread frame seconds and ratios "
+                       "(above 1: tetcast is faster), tet steps per second, instructions per step, bytes over "
+                       "mesh + connectivity + image, and the speedup on more threads",
+                       label="tab:performance_summary")
     with open(log, "w", encoding="utf-8") as f:
         f.write(df.to_string() + "\n")

@@ -69,9 +69,9 @@ def _cmake_cache(build_dir: Path) -> dict[str, str]:
 
 
 def compiler_of_build(build_dir: str | os.PathLike[str]) -> str:
-    """"GNU 12.2.0 (/usr/bin/c++), Release" from a CMake build directory: the compiler's id and version
-    from CMakeFiles/<cmake version>/CMakeCXXCompiler.cmake, its path and the build type from
-    CMakeCache.txt."""
+    """"GNU 12.2.0 (/usr/bin/c++), Release, x86-64-v3" from a CMake build directory: the compiler's id
+    and version from CMakeFiles/<cmake version>/CMakeCXXCompiler.cmake, its path, the build type and
+    the ISA level (when the cache records one) from CMakeCache.txt."""
     build_dir = Path(build_dir)
     try:
         cache = _cmake_cache(build_dir)
@@ -86,6 +86,8 @@ def compiler_of_build(build_dir: str | os.PathLike[str]) -> str:
         version = mver.group(1) if mver else version
     path = cache.get("CMAKE_CXX_COMPILER", "")
     build_type = cache.get("CMAKE_BUILD_TYPE") or "no build type"
+    if cache.get("TETCAST_ISA_LEVEL"):  # cpp/cmake/isa_level.cmake: it moves timings and counts
+        build_type += f", {cache['TETCAST_ISA_LEVEL']}"
     if not compiler_id:
         if not path:
             return unknown(f"{build_dir}/CMakeCache.txt names no C++ compiler")

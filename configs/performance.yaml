@@ -22,7 +22,7 @@ performance:
   sizes: [512, 1024]
   threads: [1, 2]
   algorithms: [reference, bunyk, meray, emeray, vfray, evfray, evfray-fast, zsweep]
-  repetitions: 5
+  repetitions: 3
   scene: peer-vfray
   callgrind_size: 256
   # Reference frame times in seconds, single thread (../shared/docs/PEER_SCENES.md).

@@ -57,6 +57,7 @@ rule performance_table:
         csv=S.result("tables", "performance.csv"),
         md=S.result("tables", "performance.md"),
         tex=S.result("tables", "performance.tex"),
+        summary=multiext(S.result("tables", "performance_summary"), ".csv", ".md", ".tex"),
     log:
         S.log("performance", "performance_table", "performance"),
     run:

@@ -42,4 +42,6 @@ if(NOT _level STREQUAL "default")
   set(TETCAST_ARCH_FLAG "-march=${_level}")
   add_compile_options(${TETCAST_ARCH_FLAG})
 endif()
+# For the results' provenance (analysis/provenance.py reads it from CMakeCache.txt).
+set(TETCAST_ISA_LEVEL "${_level}" CACHE INTERNAL "ISA level the build compiles for")
 message(STATUS "tetcast: ISA level ${_level} (TETCAST_ARCH=${TETCAST_ARCH})")

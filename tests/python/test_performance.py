@@ -116,3 +116,17 @@ def test_bench_command_holds_every_algorithm_and_interleaves() -> None:
 def test_targets_only_when_configured() -> None:
     assert performance.targets(performance.parse_settings({}), "r") == []
     assert performance.targets(SETTINGS, "r")[0].endswith("tables/performance.csv")
+
+
+def test_summary_has_one_row_per_dataset_and_size_with_the_issue_ratios(tmp_path: Path) -> None:
+    s = performance.summary_table(SETTINGS, make_table(tmp_path))
+    assert list(zip(s.dataset, s["size"])) == [("blunt", 512), ("blunt", 1024)]
+    r512 = s[s["size"] == 512].iloc[0]
+    assert r512.authors_s == pytest.approx(0.46)
+    assert r512.evfray_s == pytest.approx(0.5) and r512.evfray_vs_authors == pytest.approx(0.92)
+    assert r512["evfray-fast_s"] == pytest.approx(0.1) and r512["evfray-fast_vs_authors"] == pytest.approx(4.6)
+    assert r512["evfray-fast_t2_speedup"] == pytest.approx(2.0) and r512.evfray_t2_speedup == pytest.approx(2.0)
+    assert r512["evfray-fast_msteps_per_s"] == pytest.approx(0.01)
+    r1024 = s[s["size"] == 1024].iloc[0]
+    assert pd.isna(r1024.authors_s) and pd.isna(r1024.evfray_vs_authors)  # no reference time given
+    assert pd.isna(r1024["evfray-fast_t2_s"])  # not measured: empty, not 0

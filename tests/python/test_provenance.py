@@ -17,6 +17,9 @@ def test_compiler_from_a_cmake_build_dir(tmp_path: Path) -> None:
     )
     assert provenance.compiler_of_build(tmp_path) == "GNU 12.2.0 (/usr/bin/c++), Release"
     assert provenance.build_dir_of(tmp_path / "bin" / "tetcast") == tmp_path.resolve()
+    with (tmp_path / "CMakeCache.txt").open("a") as f:  # cpp/cmake/isa_level.cmake's record
+        f.write("TETCAST_ISA_LEVEL:INTERNAL=x86-64-v3\n")
+    assert provenance.compiler_of_build(tmp_path) == "GNU 12.2.0 (/usr/bin/c++), Release, x86-64-v3"
 
 
 def test_missing_build_dir_is_unknown_with_reason(tmp_path: Path) -> None:

@@ -76,9 +76,17 @@ class TfSampler {
   const double k = MulAdd(x, 1.4426950408889634, kRound) - kRound;
   const double r = MulAdd(k, 1.9082149292705877e-10, MulAdd(k, 0.6931471803691238, -x));  // -x + k ln2, two parts
   double p = 1.0 / 39916800;
-  for (const double c : {1.0 / 3628800, 1.0 / 362880, 1.0 / 40320, 1.0 / 5040, 1.0 / 720, 1.0 / 120, 1.0 / 24,
-                         1.0 / 6, 0.5, 1.0, 1.0})
-    p = MulAdd(p, r, c);
+  p = MulAdd(p, r, 1.0 / 3628800);
+  p = MulAdd(p, r, 1.0 / 362880);
+  p = MulAdd(p, r, 1.0 / 40320);
+  p = MulAdd(p, r, 1.0 / 5040);
+  p = MulAdd(p, r, 1.0 / 720);
+  p = MulAdd(p, r, 1.0 / 120);
+  p = MulAdd(p, r, 1.0 / 24);
+  p = MulAdd(p, r, 1.0 / 6);
+  p = MulAdd(p, r, 0.5);
+  p = MulAdd(p, r, 1.0);
+  p = MulAdd(p, r, 1.0);
   const int64_t bits = (int64_t(1023) - static_cast<int64_t>(k)) << 52;
   double scale;
   std::memcpy(&scale, &bits, sizeof scale);
