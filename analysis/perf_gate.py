@@ -31,7 +31,7 @@ from pathlib import Path
 
 import yaml
 
-from analysis import callgrind
+from analysis import callgrind, provenance
 from analysis.atomic import write_text
 
 REPO = Path(__file__).resolve().parent.parent
@@ -122,19 +122,9 @@ def tool_versions(tetcast: str) -> dict[str, str]:
             return subprocess.run(cmd, capture_output=True, text=True).stdout.strip().splitlines()[0]
         except (OSError, IndexError):
             return "unknown"
-    def build_flags() -> str:
-        # The ISA level (cpp/cmake/isa_level.cmake) moves every count, as a compiler change does.
-        try:
-            out = subprocess.run([tetcast, "version"], capture_output=True, text=True).stdout
-        except OSError:
-            return "unknown"
-        for line in out.splitlines():
-            key, _, value = line.partition(" ")
-            if key == "flags":
-                return value.strip()
-        return "unknown"
+    # The build's type and ISA level (cpp/cmake/isa_level.cmake) move every count, as a compiler change does.
     return {"valgrind": first_line(["valgrind", "--version"]), "compiler": first_line(["c++", "--version"]),
-            "build_flags": build_flags()}
+            "build": provenance.compiler_of_build(provenance.build_dir_of(tetcast))}
 
 
 def compare(current: dict[str, dict], baseline: dict[str, dict], threshold: float) -> tuple[bool, str, list[str]]:

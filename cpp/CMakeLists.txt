@@ -63,7 +63,7 @@ endif()
 
 # The git commit of the build, refreshed at every build (see cmake/build_info.cmake).
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
-set(TETCAST_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}} ${TETCAST_ARCH_FLAG} -ffp-contract=off")
+set(TETCAST_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}} ${TETCAST_ISA_FLAGS_TEXT}")
 set(BUILD_INFO_CPP ${CMAKE_BINARY_DIR}/generated/build_info.cpp)
 add_custom_target(tetcast_build_info ALL
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DOUTPUT=${BUILD_INFO_CPP}

@@ -63,9 +63,9 @@ def sources(paper: PaperSettings) -> list[str]:
 def table_files(ctx: Context, ext: str) -> list[str]:
     """The config's tables, and the optional ones (paper_numbers.OPTIONAL_TABLES) already in the results."""
     own = [ctx.settings.result("tables", f"{t}.{ext}") for t in ctx.settings.tables]
-    extra = [ctx.settings.result("tables", f"{t}.{ext}") for t in paper_numbers.OPTIONAL_TABLES
-             if t not in ctx.settings.tables and os.path.isfile(ctx.settings.result("tables", f"{t}.{ext}"))]
-    return own + extra
+    optional = [ctx.settings.result("tables", f"{t}.{ext}") for t in paper_numbers.OPTIONAL_TABLES
+                if t not in ctx.settings.tables]
+    return own + [p for p in optional if os.path.isfile(p)]
 
 
 def figure_files(ctx: Context) -> list[str]:

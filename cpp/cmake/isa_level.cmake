@@ -2,7 +2,7 @@
 #
 # "auto" picks x86-64-v3 (AVX2, FMA, BMI2) when both the compiler and the build host have it, else
 # the compiler's default. Not -march=native: Valgrind 3.19 has no AVX-512, and the perf gate runs
-# the binary under it. The level is part of the recorded build flags.
+# the binary under it. The level and the flags below are part of the recorded build flags.
 #
 # Floating-point contraction is off everywhere (-ffp-contract=off): with it, the compiler fuses
 # a * b + c differently in two code paths that do the same maths (ME-Ray's stored face parameters
@@ -12,8 +12,8 @@
 # that is about 16% of its frame time.
 set(TETCAST_ARCH "auto" CACHE STRING "x86-64 ISA level to compile for: auto, default, x86-64, x86-64-v2, x86-64-v3")
 
-add_compile_options(-ffp-contract=off)
-set(TETCAST_ARCH_FLAG "")
+# TETCAST_ISA_FLAGS: every flag this file adds, for the recorded build flags.
+set(TETCAST_ISA_FLAGS -ffp-contract=off)
 if(TETCAST_ARCH STREQUAL "auto")
   set(_level "default")
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND EXISTS /proc/cpuinfo)
@@ -39,9 +39,10 @@ else()
   set(_level "${TETCAST_ARCH}")
 endif()
 if(NOT _level STREQUAL "default")
-  set(TETCAST_ARCH_FLAG "-march=${_level}")
-  add_compile_options(${TETCAST_ARCH_FLAG})
+  list(PREPEND TETCAST_ISA_FLAGS "-march=${_level}")
 endif()
+add_compile_options(${TETCAST_ISA_FLAGS})
+list(JOIN TETCAST_ISA_FLAGS " " TETCAST_ISA_FLAGS_TEXT)
 # For the results' provenance (analysis/provenance.py reads it from CMakeCache.txt).
 set(TETCAST_ISA_LEVEL "${_level}" CACHE INTERNAL "ISA level the build compiles for")
 message(STATUS "tetcast: ISA level ${_level} (TETCAST_ARCH=${TETCAST_ARCH})")

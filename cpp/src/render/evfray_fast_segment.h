@@ -69,7 +69,8 @@ class TfSampler {
 
 // exp(-x) for x >= 0, inline (glibc's exp is a call and twice the instructions here): x = k ln2 + r
 // with |r| <= ln2 / 2, exp(-r) by its Taylor polynomial to degree 11 (relative error < 1e-14),
-// times 2^-k built in the exponent bits. Horner's steps are fused multiply-adds on FMA builds. Underflows to 0 beyond x = 700; NaN stays NaN.
+// times 2^-k built in the exponent bits; Horner's steps are fused multiply-adds on FMA builds.
+// Underflows to 0 beyond x = 700; NaN stays NaN.
 [[gnu::always_inline]] inline double ExpMinus(double x) {
   if (!(x < 700)) return x == x ? 0.0 : x;
   constexpr double kRound = 6755399441055744.0;  // 1.5 * 2^52: adding it rounds to an integer
@@ -93,7 +94,8 @@ class TfSampler {
   return p * scale;
 }
 
-// RayAccumulator::Add, with fused multiply-adds on FMA builds.
+// RayAccumulator::Add, with fused multiply-adds on FMA builds. A free always-inline function, not
+// a member beside Add: as a plain member it cost evfray-fast 13% more Ir on spx 128.
 [[gnu::always_inline]] inline void Composite(RayAccumulator& acc, const SegmentColor& s) {
   TETCAST_INJECTED_WORK();
   const double w = 1 - acc.a;
