@@ -2,7 +2,8 @@
 the authors' own scene (``--scene peer-vfray``), single and multi-thread:
 
 - frame time: one ``tetcast-bench`` process per (dataset, size, threads) holding every algorithm's
-  case, repetitions interleaved at random (Google Benchmark's ``--benchmark_enable_random_interleaving``)
+  case (the VF family's default work split, groups of visible faces), plus, on more than one
+  thread, one process for ``tile_algorithms`` with ``work_split: image-tiles``; repetitions interleaved at random (Google Benchmark's ``--benchmark_enable_random_interleaving``)
   so that a shared machine's load falls on all of them alike; the median over repetitions;
 - instructions per tet step: ``tetcast render`` under Callgrind with collection limited to the frame
   (``--collect-atstart=no``; cpp/src/measure/callgrind_region.h), single thread, at one size;
@@ -13,6 +14,7 @@ the authors' own scene (``--scene peer-vfray``), single and multi-thread:
 
 Outputs, under the results directory:
   performance/time/<dataset>-<size>-t<threads>.json   Google Benchmark's JSON of one process
+  performance/time/<dataset>-<size>-t<threads>-tiles.json   the same for the image-tile split
   performance/ir/<dataset>-<algorithm>.json           Ir, steps and the metrics of one Callgrind run
   tables/performance.{csv,md,tex}
   tables/performance_summary.{csv,md,tex}   the paper's view: evfray and evfray-fast per dataset and size
@@ -24,6 +26,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import statistics
 import subprocess
 import tempfile
@@ -44,7 +47,7 @@ TET_BYTES = 16  # four vertex ids
 CONNECTIVITY_BYTES = 16  # four neighbours
 PIXEL_BYTES = 16  # RGBA in float
 
-LATEX_COLUMNS = ("dataset", "size", "algorithm", "threads", "frame_s", "msteps_per_s", "ir_per_step",
+LATEX_COLUMNS = ("dataset", "size", "algorithm", "threads", "work_split", "frame_s", "msteps_per_s", "ir_per_step",
                  "bytes_ratio", "vs_evfray", "vs_authors", "speedup")
 
 
@@ -58,6 +61,8 @@ class PerformanceSettings:
     sizes: tuple[int, ...] = ()
     algorithms: tuple[str, ...] = ()
     threads: tuple[int, ...] = (1,)
+    # Renderers also timed with the image-tile split on every thread count above 1 (the VF family).
+    tile_algorithms: tuple[str, ...] = ()
     repetitions: int = 5
     scene: str = "peer-vfray"
     binary: str = "build/bin/tetcast-bench"  # relative to the repository
@@ -80,6 +85,7 @@ def parse_settings(section: Mapping[str, Any] | None) -> PerformanceSettings:
         sizes=tuple(int(x) for x in s.get("sizes", ())),
         algorithms=tuple(s.get("algorithms", ())),
         threads=tuple(int(x) for x in s.get("threads", (1,))),
+        tile_algorithms=tuple(s.get("tile_algorithms", ())),
         repetitions=int(s.get("repetitions", 5)),
         scene=str(s.get("scene", "peer-vfray")),
         binary=str(s.get("binary", "build/bin/tetcast-bench")),
@@ -88,8 +94,14 @@ def parse_settings(section: Mapping[str, Any] | None) -> PerformanceSettings:
     )
 
 
-def time_path(results: str, dataset: str, size: int, threads: int) -> str:
-    return os.path.join(results, "performance", "time", f"{dataset}-{size}-t{threads}.json")
+# Work splits as the scene key work_split.mode names them; the tile split's files end in "-tiles".
+FACES, TILES = "visible-faces", "image-tiles"
+TIME_STEM = re.compile(r"^(?P<dataset>.+)-(?P<size>\d+)-t(?P<threads>\d+)(?P<tiles>-tiles)?$")
+
+
+def time_path(results: str, dataset: str, size: int, threads: int, split: str = FACES) -> str:
+    suffix = "-tiles" if split == TILES else ""
+    return os.path.join(results, "performance", "time", f"{dataset}-{size}-t{threads}{suffix}.json")
 
 
 def ir_path(results: str, dataset: str, algorithm: str) -> str:
@@ -106,16 +118,22 @@ def targets(p: PerformanceSettings, results: str) -> list[str]:
 
 
 def time_inputs(p: PerformanceSettings, results: str) -> list[str]:
-    return [time_path(results, d, s, t) for d in p.datasets for s in p.sizes for t in p.threads]
+    out = [time_path(results, d, s, t) for d in p.datasets for s in p.sizes for t in p.threads]
+    if p.tile_algorithms:
+        out += [time_path(results, d, s, t, TILES) for d in p.datasets for s in p.sizes for t in p.threads if t > 1]
+    return out
 
 
 def ir_inputs(p: PerformanceSettings, results: str) -> list[str]:
     return [ir_path(results, d, a) for d in p.datasets for a in p.algorithms]
 
 
-def bench_command(bench: str, p: PerformanceSettings, mesh: str, size: int, threads: int, out: str) -> list[str]:
+def bench_command(bench: str, p: PerformanceSettings, mesh: str, size: int, threads: int, out: str,
+                  split: str = FACES) -> list[str]:
     cmd = [bench, "--scene", p.scene, "--set", f"threads={threads}"]
-    for a in p.algorithms:
+    if split == TILES:
+        cmd += ["--set", f"work_split.mode={TILES}"]
+    for a in (p.tile_algorithms if split == TILES else p.algorithms):
         cmd += ["--case", f"{a}:{mesh}:{size}"]
     return cmd + [
         f"--benchmark_repetitions={p.repetitions}", "--benchmark_enable_random_interleaving=true",
@@ -123,20 +141,21 @@ def bench_command(bench: str, p: PerformanceSettings, mesh: str, size: int, thre
     ]  # fmt: skip
 
 
-def run_bench(bench: str, p: PerformanceSettings, mesh: str, size: int, threads: int, out: str, log: str) -> None:
+def run_bench(bench: str, p: PerformanceSettings, mesh: str, size: int, threads: int, out: str, log: str,
+              split: str = FACES) -> None:
     """Runs one tetcast-bench process; a case that fails or refuses leaves the others measured
     (Google Benchmark reports it with an error), the JSON is written atomically."""
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="tetcast-perf-") as tmp:
         raw = os.path.join(tmp, "bench.json")
-        cmd = bench_command(bench, p, mesh, size, threads, raw)
+        cmd = bench_command(bench, p, mesh, size, threads, raw, split)
         with open(log, "w", encoding="utf-8") as f:
             f.write(" ".join(cmd) + "\n")
             f.flush()
             proc = subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT)
         if proc.returncode != 0 or not os.path.exists(raw):
             raise RuntimeError(f"tetcast-bench failed (exit {proc.returncode}) for {mesh} at {size} on {threads} "
-                               f"threads; see {log}")
+                               f"threads ({split}); see {log}")
         write_text(out, Path(raw).read_text(encoding="utf-8"))
 
 
@@ -219,15 +238,18 @@ def build_table(p: PerformanceSettings, time_files: Sequence[str], ir_files: Seq
         ir[(r["dataset"], r["algorithm"])] = r
     rows = []
     for f in time_files:
-        stem = Path(f).stem  # <dataset>-<size>-t<threads>
-        dataset, size, threads = stem.rsplit("-", 2)
-        size_i, threads_i = int(size), int(threads[1:])
+        stem = TIME_STEM.match(Path(f).stem)  # <dataset>-<size>-t<threads>[-tiles]
+        if not stem:
+            raise PerformanceInputError(f"{f}: not named <dataset>-<size>-t<threads>[-tiles].json")
+        dataset, size_i, threads_i = stem["dataset"], int(stem["size"]), int(stem["threads"])
+        split = TILES if stem["tiles"] else FACES
         measured = bench_rows(f)
         prov = provenance_of(bench_sha256(f) or "unknown: not in the benchmark context").as_dict()
-        for algo in p.algorithms:
+        for algo in (p.tile_algorithms if split == TILES else p.algorithms):
             m = measured.get(algo, {"missing_reason": "not in the benchmark output"})
             cg = ir.get((dataset, algo), {})
-            row: dict[str, Any] = {"dataset": dataset, "size": size_i, "algorithm": algo, "threads": threads_i}
+            row: dict[str, Any] = {"dataset": dataset, "size": size_i, "algorithm": algo, "threads": threads_i,
+                                   "work_split": split}
             row.update({k: m.get(k) for k in ("frame_s", "frame_s_min", "repetitions", "tet_steps", "rays",
                                               "rays_lost", "bytes_total")})
             if m.get("frame_s") and m.get("tet_steps"):
@@ -248,7 +270,8 @@ def build_table(p: PerformanceSettings, time_files: Sequence[str], ir_files: Seq
     if df.empty:
         return df
     recs = df.to_dict("records")
-    time_of = {(r["dataset"], r["size"], r["threads"], r["algorithm"]): r.get("frame_s") for r in recs}
+    # Ratios within a split: evfray on tiles against evfray-fast on tiles; one thread has one split.
+    time_of = {(r["dataset"], r["size"], r["threads"], r["algorithm"], r["work_split"]): r.get("frame_s") for r in recs}
 
     def ratio(num: Any, den: Any) -> float | None:
         ok = num is not None and den is not None and not pd.isna(num) and not pd.isna(den) and den > 0
@@ -256,26 +279,26 @@ def build_table(p: PerformanceSettings, time_files: Sequence[str], ir_files: Seq
 
     smallest = {}
     for r in recs:
-        k = (r["dataset"], r["algorithm"], r["threads"])
+        k = (r["dataset"], r["algorithm"], r["threads"], r["work_split"])
         smallest[k] = min(smallest.get(k, r["size"]), r["size"])
     for r in recs:
-        t = r.get("frame_s")
-        r["vs_evfray"] = ratio(time_of.get((r["dataset"], r["size"], r["threads"], "evfray")), t)
-        r["speedup"] = ratio(time_of.get((r["dataset"], r["size"], 1, r["algorithm"])), t)
+        t, split = r.get("frame_s"), r["work_split"]
+        r["vs_evfray"] = ratio(time_of.get((r["dataset"], r["size"], r["threads"], "evfray", split)), t)
+        r["speedup"] = ratio(time_of.get((r["dataset"], r["size"], 1, r["algorithm"], FACES)), t)
         for peer, col in (("authors", "vs_authors"), ("vtk_bunyk", "vs_vtk_bunyk")):
             ref = p.reference.get(peer, {}).get(r["dataset"], {}).get(r["size"])
             r[col] = ratio(ref, t) if r["threads"] == 1 else None
         # Frame time over the same renderer's at the smallest size (1024 over 512: 4 if time
         # follows the pixel count).
-        s0 = smallest[(r["dataset"], r["algorithm"], r["threads"])]
-        r["time_over_smallest"] = (ratio(t, time_of.get((r["dataset"], s0, r["threads"], r["algorithm"])))
+        s0 = smallest[(r["dataset"], r["algorithm"], r["threads"], split)]
+        r["time_over_smallest"] = (ratio(t, time_of.get((r["dataset"], s0, r["threads"], r["algorithm"], split)))
                                    if s0 != r["size"] else None)
     df = pd.DataFrame(recs)
-    first = ["dataset", "size", "algorithm", "threads", "frame_s", "frame_s_min", "repetitions", "tet_steps",
+    first = ["dataset", "size", "algorithm", "threads", "work_split", "frame_s", "frame_s_min", "repetitions", "tet_steps",
              "msteps_per_s", "ir_per_step", "ir_size", "bytes_total", "yardstick_bytes", "bytes_ratio", "vs_evfray",
              "vs_authors", "vs_vtk_bunyk", "speedup", "time_over_smallest", "rays", "rays_lost", "missing_reason"]
     df = df[[c for c in first if c in df.columns] + [c for c in df.columns if c not in first]]
-    return df.sort_values(["dataset", "size", "threads", "algorithm"]).reset_index(drop=True)
+    return df.sort_values(["dataset", "size", "threads", "algorithm", "work_split"]).reset_index(drop=True)
 
 
 # The paper's view: the faithful and the tuned EVF-Ray against the reference points of issue 8.
@@ -286,13 +309,14 @@ def summary_table(p: PerformanceSettings, df: pd.DataFrame) -> pd.DataFrame:
     """One row per (dataset, size): the authors' time, then ``evfray`` and ``evfray-fast`` on one
     thread (seconds and the ratio to the authors' code; evfray also to VTK's Bunyk), evfray-fast's
     tet steps per second, instructions per step, bytes over the yardstick, its two-thread time and
-    speedup. The highest thread count measured stands for "two threads". Empty where not measured."""
+    speedup with each work split. The highest thread count measured stands for "two threads". Empty
+    where not measured."""
     if df.empty:
         return pd.DataFrame()
     top = max(p.threads)
 
-    def cell(g: pd.DataFrame, algo: str, threads: int, col: str) -> Any:
-        r = g[(g["algorithm"] == algo) & (g["threads"] == threads)]
+    def cell(g: pd.DataFrame, algo: str, threads: int, col: str, split: str = FACES) -> Any:
+        r = g[(g["algorithm"] == algo) & (g["threads"] == threads) & (g["work_split"] == split)]
         if r.empty or col not in r.columns or pd.isna(r.iloc[0][col]):
             return None
         return r.iloc[0][col]
@@ -309,7 +333,9 @@ def summary_table(p: PerformanceSettings, df: pd.DataFrame) -> pd.DataFrame:
             f"{t}_msteps_per_s": cell(g, t, 1, "msteps_per_s"), f"{t}_ir_per_step": cell(g, t, 1, "ir_per_step"),
             f"{t}_bytes_ratio": cell(g, t, 1, "bytes_ratio"),
             f"{t}_t{top}_s": cell(g, t, top, "frame_s"), f"{t}_t{top}_speedup": cell(g, t, top, "speedup"),
+            f"{t}_t{top}_tiles_speedup": cell(g, t, top, "speedup", TILES),
             f"{f}_t{top}_speedup": cell(g, f, top, "speedup"),
+            f"{f}_t{top}_tiles_speedup": cell(g, f, top, "speedup", TILES),
         })
     out = pd.DataFrame(rows)
     # Rounded for reading: these are medians of a few noisy repetitions (the full table keeps all digits).

@@ -1,5 +1,5 @@
 # `make performance` (issue 8): every renderer on the authors' own scene (configs/scenes/peer-vfray.yaml),
-# single thread and two threads, at 512 and 1024, on the three datasets the authors timed. Frame time
+# single thread and two threads (the VF family with both work splits), at 512 and 1024, on the three datasets the authors timed. Frame time
 # is the median of interleaved repetitions of one tetcast-bench process per (dataset, size, threads);
 # instructions per tet step come from one Callgrind run per (dataset, renderer) at callgrind_size.
 # Outputs: results/performance/ and results/tables/performance.{csv,md,tex} (analysis/performance.py).
@@ -22,6 +22,8 @@ performance:
   sizes: [512, 1024]
   threads: [1, 2]
   algorithms: [reference, bunyk, meray, emeray, vfray, evfray, evfray-fast, zsweep]
+  # The VF family's second work split (scene key work_split), on 2 threads: an extra, short process.
+  tile_algorithms: [vfray, evfray, evfray-fast]
   repetitions: 3
   scene: peer-vfray
   callgrind_size: 256

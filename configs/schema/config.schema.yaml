@@ -368,6 +368,12 @@ properties:
         uniqueItems: true
         items: {$ref: "#/$defs/algorithm"}
         default: []
+      tile_algorithms:
+        description: renderers also timed with work_split image-tiles on every thread count above 1 (the VF family)
+        type: array
+        uniqueItems: true
+        items: {enum: [vfray, evfray, evfray-fast]}
+        default: []
       repetitions: {type: integer, minimum: 1, default: 5}
       scene: {type: string, minLength: 1, default: peer-vfray}
       binary: {type: string, minLength: 1, default: build/bin/tetcast-bench, description: "relative to the repository"}

@@ -132,9 +132,9 @@ TEST(EvfRayFastSegment, InlineExpIsAccurate) {
   EXPECT_TRUE(std::isnan(evffast::ExpMinus(std::nan(""))));
 }
 
-Scene ReentryScene(int threads) {
+Scene ReentryScene(int threads, const std::string& extra = "") {
   return SceneFromYaml("camera: {azimuth: 90, elevation: 10}\nimage: {width: 96, height: 96}\nextinction_scale: 4\n"
-                       "integrator: psi\nthreads: " + std::to_string(threads) + "\n",
+                       "integrator: psi\nthreads: " + std::to_string(threads) + "\n" + extra,
                        "reentry-scene");
 }
 
@@ -151,12 +151,17 @@ TEST(EvfRayFast, ThreadsGiveTheImageOfOneThreadBitForBit) {
     const Mesh mesh = MakeSynthMesh(name);
     const RenderResult one = RenderMesh("evfray-fast", mesh, ReentryScene(1));
     ASSERT_GT(one.stats.rays, 1000u);
-    for (const int threads : {2, 3}) {
-      const RenderResult many = RenderMesh("evfray-fast", mesh, ReentryScene(threads));
-      ExpectSameImage(one.image, many.image, name + " with " + std::to_string(threads) + " threads");
-      EXPECT_EQ(one.stats.face_crossings, many.stats.face_crossings);
-      EXPECT_EQ(one.stats.rays, many.stats.rays);
-      EXPECT_EQ(one.stats.reentries, many.stats.reentries);
+    // Both work splits; 16-pixel tiles, so at 96 pixels many faces are cut by tiles.
+    for (const std::string split : {"visible-faces", "image-tiles"}) {
+      for (const int threads : {2, 3}) {
+        const RenderResult many = RenderMesh("evfray-fast", mesh,
+                                             ReentryScene(threads, "work_split: {mode: " + split + ", tile_size: 16}\n"));
+        ExpectSameImage(one.image, many.image, name + " " + split + " with " + std::to_string(threads) + " threads");
+        EXPECT_EQ(one.stats.face_crossings, many.stats.face_crossings);
+        EXPECT_EQ(one.stats.rays, many.stats.rays);
+        EXPECT_EQ(one.stats.reentries, many.stats.reentries);
+        EXPECT_EQ(many.ledger.Peak("tile_bins") > 0, split == "image-tiles");
+      }
     }
   }
 }

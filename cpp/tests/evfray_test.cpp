@@ -128,7 +128,7 @@ std::vector<std::vector<uint32_t>> KernelRunCounts(evf::Kernel<float>& k, const 
   k.BeginFrame(frame);
   std::vector<std::vector<uint32_t>> counts(k.NumVisible());
   k.template TraceAll<kPinned>(
-      threads,
+      threads, WorkSplit::kVisibleFaces,
       [&](std::size_t f, uint32_t run) -> long {
         if (!pinned_counts) return frame.max_steps_per_ray;
         return (*pinned_counts)[f].at(run);
@@ -214,7 +214,7 @@ TEST(evfray, ComputedFacesAreClearedAfterEachVisibleFace) {
     uint64_t steps = 0;
     const uint64_t computed0 = w.n.faces_computed, reused0 = w.n.faces_reused;
     k.template VF<false>(
-        i, w, [&](std::size_t, uint32_t) { return frame.max_steps_per_ray; },
+        i, TileRect{0, 0, k.Width(), k.Height()}, w, [&](std::size_t, uint32_t) { return frame.max_steps_per_ray; },
         [](std::size_t, uint32_t, std::size_t, const evf::RunResult&, const RayAccumulator&) {},
         [&](uint32_t slot) { slots.insert(slot), ++steps; });
     EXPECT_TRUE(w.computed_faces.empty()) << i;
@@ -332,6 +332,30 @@ TEST(evfray, FourThreadsAgreeWithOne) {
     EXPECT_EQ(b.stats.reentries, a.stats.reentries);
     EXPECT_EQ(b.ledger.Peak("comp_face_tet"), 4 * a.ledger.Peak("comp_face_tet"));
     ExpectAgreement(b, a, one, name + " 4 threads vs 1");
+  }
+}
+
+// With image tiles, each tile takes its visible faces in depth order, as one thread does, and no
+// two workers share a pixel: the image of one thread bit for bit, with the same counts.
+TEST(evfray, ImageTilesGiveTheImageOfOneThread) {
+  for (const std::string name : {"torus", "cavity", "delaunay"}) {
+    const Mesh mesh = MakeSynthMesh(name);
+    const RenderResult one = RenderMesh("evfray", mesh, SyntheticScene(128));
+    for (const std::string threads : {"2", "3"}) {
+      const Scene tiles = SyntheticScene(128, "threads: " + threads + "\nwork_split: {mode: image-tiles, tile_size: 16}\n");
+      const RenderResult got = RenderMesh("evfray", mesh, tiles);
+      SCOPED_TRACE(name + " tiles x" + threads);
+      EXPECT_EQ(got.stats.face_crossings, one.stats.face_crossings);
+      EXPECT_EQ(got.stats.rays, one.stats.rays);
+      EXPECT_EQ(got.stats.reentries, one.stats.reentries);
+      EXPECT_GT(got.ledger.Peak("tile_bins"), 0u);
+      ASSERT_EQ(got.image.size(), one.image.size());
+      std::size_t differing = 0;
+      for (std::size_t p = 0; p < one.image.size(); ++p)
+        differing += got.image[p].r != one.image[p].r || got.image[p].g != one.image[p].g ||
+                     got.image[p].b != one.image[p].b || got.image[p].a != one.image[p].a;
+      EXPECT_EQ(differing, 0u);
+    }
   }
 }
 

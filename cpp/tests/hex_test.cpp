@@ -448,15 +448,20 @@ TEST_P(HexRenderer, ThreadsChangeNeitherTheImageNorTheSegments) {
   const Mesh mesh = MixedMesh();
   Scene scene = ObliqueScene("thesis");
   const RenderResult one = RenderMesh(GetParam(), mesh, scene);
-  for (const int threads : {2, 3}) {
-    SCOPED_TRACE(std::to_string(threads) + " threads");
-    scene.threads = threads;
-    const RenderResult many = RenderMesh(GetParam(), mesh, scene);
-    const ImageError e = CompareImages(many.image, one.image, scene.background);
-    EXPECT_EQ(e.max_error, 0.0);
-    EXPECT_GT(e.covered_by_reference, 1000u);
-    EXPECT_EQ(many.stats.face_crossings, one.stats.face_crossings);
-    EXPECT_EQ(many.stats.rays_lost, 0u);
+  // Both work splits (only VF-Ray has two; the others split by rows whatever the scene says).
+  for (const WorkSplit split : {WorkSplit::kVisibleFaces, WorkSplit::kImageTiles}) {
+    for (const int threads : {2, 3}) {
+      SCOPED_TRACE(std::to_string(threads) + " threads, " + ToString(split));
+      scene.threads = threads;
+      scene.work_split = split;
+      scene.tile_size = 16;
+      const RenderResult many = RenderMesh(GetParam(), mesh, scene);
+      const ImageError e = CompareImages(many.image, one.image, scene.background);
+      EXPECT_EQ(e.max_error, 0.0);
+      EXPECT_GT(e.covered_by_reference, 1000u);
+      EXPECT_EQ(many.stats.face_crossings, one.stats.face_crossings);
+      EXPECT_EQ(many.stats.rays_lost, 0u);
+    }
   }
 }
 

@@ -5,8 +5,8 @@
 #include <fstream>
 
 #include "core/error.h"
-#include "render/renderer.h"
 #include "mesh/synth.h"
+#include "render/renderer.h"
 #include "scene/scene.h"
 #include "test_data.h"
 
@@ -76,6 +76,21 @@ TEST(Scene, ExtendsAndOverrides) {
   EXPECT_DOUBLE_EQ(s.extinction_scale, 6.0);  // from spx.yaml through extends
   EXPECT_THROW(LoadScene("spx2", RepoSceneDir(), {"no_such_key=1"}), InputError);
   EXPECT_THROW(LoadScene("spx2", RepoSceneDir(), {"precision"}), InputError);
+}
+
+TEST(Scene, WorkSplitKey) {
+  const Scene d = SceneFromYaml("threads: 2\n", "x.yaml");
+  EXPECT_EQ(d.work_split, WorkSplit::kVisibleFaces);
+  EXPECT_EQ(d.tile_size, 32);
+  const Scene t = LoadScene("spx2", RepoSceneDir(), {"work_split.mode=image-tiles", "work_split.tile_size=16"});
+  EXPECT_EQ(t.work_split, WorkSplit::kImageTiles);
+  EXPECT_EQ(t.tile_size, 16);
+  EXPECT_EQ(RendererOptions::FromScene(t).work_split, WorkSplit::kImageTiles);
+  EXPECT_EQ(RendererOptions::FromScene(t).tile_size, 16);
+  EXPECT_EQ(ToString(t.work_split), "image-tiles");
+  EXPECT_THROW(SceneFromYaml("work_split: {mode: rows}\n", "x.yaml"), InputError);
+  EXPECT_THROW(SceneFromYaml("work_split: {tile_size: 0}\n", "x.yaml"), InputError);
+  EXPECT_THROW(SceneFromYaml("work_split: {tiles: 8}\n", "x.yaml"), InputError);
 }
 
 TEST(Scene, TransferFunctionFromItsOwnFile) {

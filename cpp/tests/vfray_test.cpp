@@ -168,17 +168,16 @@ TEST(VfRay, ThreadsGiveTheImageOfOneThread) {
   for (const Case& c : cases) {
     const Mesh mesh = MakeSynthMesh(c.mesh);
     const RenderResult one = RenderVfRay(mesh, c.scene, {});
-    for (const auto parallelism : {VfRayParallelism::kVisibleFaceGroups, VfRayParallelism::kImageTiles}) {
+    for (const WorkSplit split : {WorkSplit::kVisibleFaces, WorkSplit::kImageTiles}) {
       for (const int threads : {1, 2, 3}) {
-        const bool tiles = parallelism == VfRayParallelism::kImageTiles;
+        const bool tiles = split == WorkSplit::kImageTiles;
         if (!tiles && threads == 1) continue;
         SCOPED_TRACE(c.mesh + (tiles ? " tiles" : " groups") + " x" + std::to_string(threads));
         Scene scene = c.scene;
         scene.threads = threads;
-        VfRayOptions vf;
-        vf.parallelism = parallelism;
-        vf.tile_size = 16;  // several tiles even at 96 pixels, so visible faces are cut by tiles
-        const RenderResult got = RenderVfRay(mesh, scene, vf);
+        scene.work_split = split;
+        scene.tile_size = 16;  // several tiles even at 96 pixels, so visible faces are cut by tiles
+        const RenderResult got = RenderVfRay(mesh, scene, {});
         EXPECT_TRUE(SameImage(got.image, one.image));
         EXPECT_EQ(got.stats.rays, one.stats.rays);
         EXPECT_EQ(got.stats.reentries, one.stats.reentries);
@@ -198,13 +197,12 @@ TEST(VfRay, ThreadsGiveTheImageOfOneThreadOnBlunt) {
   const Mesh blunt = TetrahedralizeGrid(MakePlot3dGrid(x, q, "density"));
   const Scene scene = MakeScene(160, "{azimuth: 30, elevation: 20}", "extinction_scale: 8\n");
   const RenderResult one = RenderVfRay(blunt, scene, {});
-  for (const auto parallelism : {VfRayParallelism::kVisibleFaceGroups, VfRayParallelism::kImageTiles}) {
+  for (const WorkSplit split : {WorkSplit::kVisibleFaces, WorkSplit::kImageTiles}) {
     Scene two = scene;
     two.threads = 2;
-    VfRayOptions vf;
-    vf.parallelism = parallelism;
-    const RenderResult got = RenderVfRay(blunt, two, vf);
-    EXPECT_TRUE(SameImage(got.image, one.image)) << (parallelism == VfRayParallelism::kImageTiles ? "tiles" : "groups");
+    two.work_split = split;
+    const RenderResult got = RenderVfRay(blunt, two, {});
+    EXPECT_TRUE(SameImage(got.image, one.image)) << ToString(split);
     EXPECT_EQ(got.stats.face_crossings, one.stats.face_crossings);
   }
 }

@@ -14,10 +14,11 @@ from analysis import performance
 from analysis.provenance import Provenance
 
 PROV = Provenance("c0ffee", "false", "test", "n/a", "gcc", "cpu", "2026-01-01T00:00:00Z")
-SETTINGS = performance.parse_settings({
+SETTINGS_SECTION = {
     "datasets": ["blunt"], "sizes": [512, 1024], "threads": [1, 2], "algorithms": ["evfray", "evfray-fast"],
     "repetitions": 3, "reference": {"authors": {"blunt": {512: 0.46}}},
-})
+}
+SETTINGS = performance.parse_settings(SETTINGS_SECTION)
 
 
 def bench_json(path: Path, size: int, times: dict[str, list[float]], steps: int, error: str | None = None) -> str:
@@ -111,6 +112,42 @@ def test_bench_command_holds_every_algorithm_and_interleaves() -> None:
     assert cmd.count("--case") == 2 and "evfray-fast:m.tcm:512" in cmd
     assert "--benchmark_enable_random_interleaving=true" in cmd and "threads=2" in cmd
     assert "--benchmark_repetitions=3" in cmd
+
+
+def tiled(tmp_path: Path) -> tuple[performance.PerformanceSettings, pd.DataFrame]:
+    """The same measurements with evfray-fast also timed with the image-tile split on 2 threads."""
+    settings = performance.parse_settings({**SETTINGS_SECTION, "tile_algorithms": ["evfray-fast"]})
+    t = [
+        bench_json(tmp_path / "blunt-512-t1.json", 512, {"evfray": [0.5], "evfray-fast": [0.1]}, 1000),
+        bench_json(tmp_path / "blunt-512-t2.json", 512, {"evfray": [0.25], "evfray-fast": [0.06]}, 1000),
+        bench_json(tmp_path / "blunt-512-t2-tiles.json", 512, {"evfray-fast": [0.05]}, 1000),
+    ]
+    return settings, performance.build_table(settings, t, [], lambda sha: PROV)
+
+
+def test_the_tile_split_is_its_own_row_with_its_speedup(tmp_path: Path) -> None:
+    settings, df = tiled(tmp_path)
+    tiles = df[df.work_split == "image-tiles"]
+    assert list(tiles.algorithm) == ["evfray-fast"] and list(tiles.threads) == [2]
+    assert tiles.iloc[0].speedup == pytest.approx(2.0)  # over the one-thread time
+    faces = df[(df.work_split == "visible-faces") & (df.algorithm == "evfray-fast") & (df.threads == 2)]
+    assert faces.iloc[0].speedup == pytest.approx(0.1 / 0.06)
+    assert pd.isna(tiles.iloc[0].vs_evfray)  # evfray was not timed on tiles: no ratio across splits
+    s = performance.summary_table(settings, df).iloc[0]
+    assert s["evfray-fast_t2_tiles_speedup"] == pytest.approx(2.0) and pd.isna(s["evfray_t2_tiles_speedup"])
+
+
+def test_tile_inputs_and_command(tmp_path: Path) -> None:
+    settings, _ = tiled(tmp_path)
+    ins = performance.time_inputs(settings, "r")
+    assert "r/performance/time/blunt-512-t2-tiles.json" in ins
+    assert not any(p.endswith("-t1-tiles.json") for p in ins)  # one thread has one split
+    cmd = performance.bench_command("tb", settings, "m.tcm", 512, 2, "out.json", performance.TILES)
+    assert "work_split.mode=image-tiles" in cmd and cmd.count("--case") == 1
+    bad = tmp_path / "blunt-512.json"
+    bad.write_text("{}")
+    with pytest.raises(performance.PerformanceInputError, match="blunt-512.json"):
+        performance.build_table(settings, [str(bad)], [], lambda sha: PROV)
 
 
 def test_targets_only_when_configured() -> None:

@@ -25,7 +25,9 @@ nlohmann::json SceneJson(const Scene& s) {
           {"degenerate_epsilon", s.degenerate_epsilon},
           {"termination_opacity", s.termination_opacity},
           {"length_unit", ToString(s.length_unit)},
-          {"threads", s.threads}};
+          {"threads", s.threads},
+          {"work_split", ToString(s.work_split)},
+          {"tile_size", s.tile_size}};
 }
 
 nlohmann::json StatsJson(const FrameStats& st) {

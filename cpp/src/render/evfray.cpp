@@ -41,9 +41,11 @@ class EvfRayRenderer final : public Renderer {
   void Render(const FrameInput& frame, Image& image, FrameStats& stats) override {
     const int threads = std::max(1, options_.threads);
     kernel_.BeginFrame(frame);
-    out_.Reset(frame.view.width, frame.view.height, threads > 1);
+    // Tiles never share a pixel; visible-face groups do, so only they need the locking mode.
+    const WorkSplit split = options_.work_split;
+    out_.Reset(frame.view.width, frame.view.height, threads > 1 && split == WorkSplit::kVisibleFaces);
     kernel_.template TraceAll<false>(
-        threads, [&](std::size_t, uint32_t) { return frame.max_steps_per_ray; },
+        threads, split, [&](std::size_t, uint32_t) { return frame.max_steps_per_ray; },
         [&](int worker, std::size_t, uint32_t, std::size_t p, const evf::RunResult& r, const RayAccumulator& acc) {
           out_.Add(image, p, r, acc, kernel_.GetWorker(worker).n);
         });

@@ -18,9 +18,9 @@
 //   - the transfer-function sample of a segment's exit is the next segment's entry sample, and
 //     the thesis and psi integrators are called without a virtual call;
 //   - vertices and tets renumbered along a Morton curve, 20 bytes of connectivity per tet.
-// Threads take groups of visible faces from a shared counter; each run's colour is computed by
-// one thread from the same inputs, and the compositor orders a pixel's runs by depth, so the
-// image does not depend on the thread count.
+// Threads take groups of visible faces or image tiles (work_split) from a shared counter; each
+// run's colour is computed by one thread from the same inputs, and the compositor orders a
+// pixel's runs by depth, so the image does not depend on the thread count or the split.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -42,6 +42,7 @@
 #include "render/ray_accumulator.h"
 #include "render/renderer.h"
 #include "render/screen_vertex.h"
+#include "render/tile_bins.h"
 
 namespace tetcast {
 namespace evffast {
@@ -98,7 +99,8 @@ class EvfRayFastRenderer final : public Renderer {
     Transform(frame);
     SelectVisible();
     workers_.assign(static_cast<std::size_t>(threads), {});
-    out_.Reset(width_, height_, threads > 1);
+    // Tiles never share a pixel; visible-face groups do, so only they need the locking mode.
+    out_.Reset(width_, height_, threads > 1 && options_.work_split == WorkSplit::kVisibleFaces);
     const auto* thesis = dynamic_cast<const ThesisIntegrator*>(&frame.integrator);
     const auto* psi = dynamic_cast<const PsiIntegrator*>(&frame.integrator);
     if (variant_.devirtualised && thesis) {
@@ -112,6 +114,7 @@ class EvfRayFastRenderer final : public Renderer {
     Collect(stats);
     out_.Finish(image, frame.scene.termination_opacity, stats, ledger_);
     ledger_.Set("visible_faces", visible_.size() * sizeof(uint32_t), true);
+    if (tiles_.NumTiles()) ledger_.Set("tile_bins", tiles_.Bytes(), true);
   }
 
  private:
@@ -152,16 +155,30 @@ class EvfRayFastRenderer final : public Renderer {
     }
   }
 
+  // Every visible face, by one thread, or by `threads` taking groups of faces or image tiles
+  // (options_.work_split) from a shared counter.
   template <typename Policy>
   void TraceAll(int threads, Image& image, const Policy& policy) {
     const std::size_t n = visible_.size();
+    const TileRect whole{0, 0, width_, height_};
     if (threads == 1) {
-      for (std::size_t i = 0; i < n; ++i) TraceFace(visible_[i], workers_[0], image, policy);
+      for (std::size_t i = 0; i < n; ++i) TraceFace(visible_[i], whole, workers_[0], image, policy);
+      return;
+    }
+    if (options_.work_split == WorkSplit::kImageTiles) {
+      tiles_.Build(width_, height_, options_.tile_size, n, [&](std::size_t i) {
+        const BoundaryFace& f = model_.boundary[visible_[i]];
+        return ScreenBox(verts_[f.v[0]], verts_[f.v[1]], verts_[f.v[2]]);
+      });
+      ParallelFor(tiles_.NumTiles(), threads, [&](std::size_t tile, int worker) {
+        const TileRect rect = tiles_.Rect(tile);
+        for (const uint32_t i : tiles_.Faces(tile)) TraceFace(visible_[i], rect, workers_[worker], image, policy);
+      });
       return;
     }
     ParallelFor((n + kFacesPerGroup - 1) / kFacesPerGroup, threads, [&](std::size_t g, int worker) {
       const std::size_t end = std::min(n, (g + 1) * kFacesPerGroup);
-      for (std::size_t i = g * kFacesPerGroup; i < end; ++i) TraceFace(visible_[i], workers_[worker], image, policy);
+      for (std::size_t i = g * kFacesPerGroup; i < end; ++i) TraceFace(visible_[i], whole, workers_[worker], image, policy);
     });
   }
 
@@ -187,15 +204,15 @@ class EvfRayFastRenderer final : public Renderer {
     return e;
   }
 
-  // VF for one visible face: rasterize it and walk the ray of every covered pixel.
+  // VF for one visible face: rasterize it within `rect` and walk the ray of every covered pixel.
   template <typename Policy>
-  void TraceFace(uint32_t face, Counters& n, Image& image, const Policy& policy) {
+  void TraceFace(uint32_t face, const TileRect& rect, Counters& n, Image& image, const Policy& policy) {
     const BoundaryFace& f = model_.boundary[face];
     // The face is front-facing, i.e. negatively oriented in its stored order; (v0, v2, v1) is
     // positive: the pixel lies left of each of its edges.
     const uint32_t a = f.v[0], b = f.v[2], c = f.v[1];
     const long limit = frame_->max_steps_per_ray;
-    RasterizeTriangle(verts_[a], a, verts_[b], b, verts_[c], c, width_, height_, [&](int ix, int iy) {
+    RasterizeTriangleInRect(verts_[a], a, verts_[b], b, verts_[c], c, rect.x0, rect.y0, rect.x1, rect.y1, [&](int ix, int iy) {
       const Real px = Real(ix), py = Real(iy);
       // The pixel's barycentric weights in the entry face: each vertex's is the edge function of
       // the opposite edge.
@@ -347,6 +364,7 @@ class EvfRayFastRenderer final : public Renderer {
   CompactModel model_;
   std::vector<ScreenVertex<Real>> verts_;
   std::vector<uint32_t> visible_;  // indices into model_.boundary
+  TileBins tiles_;                 // WorkSplit::kImageTiles
   std::vector<Counters> workers_;
   evf::RunOutput out_;
   const FrameInput* frame_ = nullptr;

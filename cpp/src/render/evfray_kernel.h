@@ -46,6 +46,7 @@
 #include "render/renderer.h"
 #include "render/run_compositor.h"
 #include "render/screen_vertex.h"
+#include "render/tile_bins.h"
 #include "render/traversal.h"
 
 #ifndef TETCAST_EVF_STEP
@@ -471,7 +472,7 @@ class Kernel {
     BeginFrame(frame);
     std::vector<uint32_t> worst(visible_.size(), 0), runs(visible_.size(), 0);
     TraceAll<false>(
-        threads, [&](std::size_t, uint32_t) { return frame.max_steps_per_ray; },
+        threads, WorkSplit::kVisibleFaces, [&](std::size_t, uint32_t) { return frame.max_steps_per_ray; },
         [&](int, std::size_t face, uint32_t, std::size_t, const RunResult& r, const RayAccumulator&) {
           worst[face] = std::max(worst[face], r.crossings);  // one worker per face: no race
           ++runs[face];
@@ -484,50 +485,66 @@ class Kernel {
   }
   std::size_t SubsetSize() const { return subset_.size(); }
 
-  // VF for visible face i: project it, walk each covered pixel's ray (steps_of(i, run) bounds or,
-  // for Teste, fixes its steps), hand each run to sink(i, run, pixel, result, accumulator), then
-  // clear computedFaces. on_step(slot) sees each face crossed (tests).
+  // VF for visible face i within the pixels of `rect`: project it, walk each covered pixel's ray
+  // (steps_of(i, run) bounds or, for Teste, fixes its steps), hand each run to sink(i, run, pixel,
+  // result, accumulator), then clear computedFaces. on_step(slot) sees each face crossed (tests).
   template <bool kPinned, typename StepsOf, typename Sink, typename OnStep>
-  TETCAST_EVF_CORE void VF(std::size_t i, Worker<Real>& w, StepsOf&& steps_of, Sink&& sink, OnStep&& on_step) {
+  TETCAST_EVF_CORE void VF(std::size_t i, const TileRect& rect, Worker<Real>& w, StepsOf&& steps_of, Sink&& sink,
+                           OnStep&& on_step) {
     const VisibleFaceSetup<Real> s = TFIZ(model_, visible_[i].face);
     uint32_t run = 0;
     // BBox, CVFC, CPxInF.
-    RasterizeTriangle(*s.v[0], s.id[0], *s.v[1], s.id[1], *s.v[2], s.id[2], width_, height_, [&](int px, int py) {
-      const Real x = Real(px), y = Real(py);
-      Real z, t;
-      CZS(s.params, x, y, z, t);
-      RayAccumulator acc;
-      const RunResult r = Walk<kPinned>(w, s.tet, s.local, x, y, z, t, steps_of(i, run), acc, on_step);
-      ++w.n.boundary_entries;
-      sink(i, run, static_cast<std::size_t>(py) * width_ + px, r, acc);
-      ++run;
-    });
+    RasterizeTriangleInRect(*s.v[0], s.id[0], *s.v[1], s.id[1], *s.v[2], s.id[2], rect.x0, rect.y0, rect.x1, rect.y1,
+                            [&](int px, int py) {
+                              const Real x = Real(px), y = Real(py);
+                              Real z, t;
+                              CZS(s.params, x, y, z, t);
+                              RayAccumulator acc;
+                              const RunResult r = Walk<kPinned>(w, s.tet, s.local, x, y, z, t, steps_of(i, run), acc, on_step);
+                              ++w.n.boundary_entries;
+                              sink(i, run, static_cast<std::size_t>(py) * width_ + px, r, acc);
+                              ++run;
+                            });
     ClnBf(w);
   }
 
-  // VF over every visible face, with `threads` workers taking groups of faces as they go.
+  // VF over every visible face, with `threads` workers taking, as they go, groups of faces
+  // (WorkSplit::kVisibleFaces) or image tiles (kImageTiles: a face cut by tiles is one VF per
+  // tile, and the run index counts within the tile). Sink(worker, face, run, pixel, result, acc).
   template <bool kPinned, typename StepsOf, typename Sink>
-  void TraceAll(int threads, StepsOf&& steps_of, Sink&& sink) {
+  void TraceAll(int threads, WorkSplit split, StepsOf&& steps_of, Sink&& sink) {
     threads = std::max(1, threads);
     EnsureWorkers(threads);
     auto no_step = [](uint32_t) {};
     const std::size_t n = visible_.size();
+    const TileRect image{0, 0, width_, height_};
+    auto vf = [&](std::size_t i, const TileRect& rect, int worker) {
+      VF<kPinned>(i, rect, workers_[worker], steps_of,
+                  [&](std::size_t f, uint32_t r, std::size_t p, const RunResult& res, const RayAccumulator& a) {
+                    sink(worker, f, r, p, res, a);
+                  },
+                  no_step);
+    };
     if (threads == 1) {
-      for (std::size_t i = 0; i < n; ++i)
-        VF<kPinned>(i, workers_[0], steps_of, [&](std::size_t f, uint32_t r, std::size_t p, const RunResult& res,
-                                                  const RayAccumulator& a) { sink(0, f, r, p, res, a); },
-                    no_step);
+      for (std::size_t i = 0; i < n; ++i) vf(i, image, 0);
+      return;
+    }
+    if (split == WorkSplit::kImageTiles) {
+      tiles_.Build(width_, height_, options_.tile_size, n, [&](std::size_t i) {
+        const TetRecord& t = model_.tets[visible_[i].face >> 2];
+        const int* f = kFace[visible_[i].face & 3];
+        return ScreenBox(model_.vert_list[t.v[f[0]]], model_.vert_list[t.v[f[1]]], model_.vert_list[t.v[f[2]]]);
+      });
+      ParallelFor(tiles_.NumTiles(), threads, [&](std::size_t tile, int worker) {
+        const TileRect rect = tiles_.Rect(tile);
+        for (const uint32_t i : tiles_.Faces(tile)) vf(i, rect, worker);
+      });
       return;
     }
     const std::size_t groups = (n + kFacesPerGroup - 1) / kFacesPerGroup;
     ParallelFor(groups, threads, [&](std::size_t g, int worker) {
       const std::size_t end = std::min(n, (g + 1) * kFacesPerGroup);
-      for (std::size_t i = g * kFacesPerGroup; i < end; ++i)
-        VF<kPinned>(i, workers_[worker], steps_of,
-                    [&](std::size_t f, uint32_t r, std::size_t p, const RunResult& res, const RayAccumulator& a) {
-                      sink(worker, f, r, p, res, a);
-                    },
-                    no_step);
+      for (std::size_t i = g * kFacesPerGroup; i < end; ++i) vf(i, image, worker);
     });
   }
 
@@ -582,6 +599,7 @@ class Kernel {
   }
   void ReportFrameMemory(MemoryLedger& ledger) const {
     ledger.Set("visible_faces", visible_.size() * sizeof(VisibleFace), true);
+    if (tiles_.NumTiles()) ledger.Set("tile_bins", tiles_.Bytes(), true);
     // Each worker's own list at its longest (their sum bounds what coexists).
     ledger.NotePeak("computed_faces", peak_faces_total_ * Worker<Real>::kFaceBytes);
   }
@@ -724,6 +742,7 @@ class Kernel {
   Tolerances<Real> tol_{};
   int width_ = 0, height_ = 0;
   std::vector<VisibleFace> visible_;
+  TileBins tiles_;                // WorkSplit::kImageTiles
   std::vector<uint32_t> subset_;  // SelectSubset: the faces (tet * 4 + local) to trace, sorted
   std::size_t peak_faces_total_ = 0;
 };

@@ -37,7 +37,7 @@ class EvfRayTesteRenderer final : public Renderer {
     kernel_.BeginFrame(frame);
     std::vector<std::vector<uint32_t>> per_face(kernel_.NumVisible());
     kernel_.template TraceAll<false>(
-        threads, [&](std::size_t, uint32_t) { return frame.max_steps_per_ray; },
+        threads, WorkSplit::kVisibleFaces, [&](std::size_t, uint32_t) { return frame.max_steps_per_ray; },
         [&](int, std::size_t face, uint32_t, std::size_t, const evf::RunResult& r, const RayAccumulator&) {
           per_face[face].push_back(r.crossings);  // each face is traced by one worker, in pixel order
         });
@@ -59,8 +59,9 @@ class EvfRayTesteRenderer final : public Renderer {
     if (offsets_.size() != kernel_.NumVisible() + 1)
       throw std::logic_error("evfray-teste: PrepareFrame was given another frame than Render");
     out_.Reset(frame.view.width, frame.view.height, threads > 1);
+    // Always by visible-face groups: the calibration counts are kept per face in pixel order.
     kernel_.template TraceAll<true>(
-        threads,
+        threads, WorkSplit::kVisibleFaces,
         [&](std::size_t face, uint32_t run) -> long {
           const uint32_t k = offsets_[face] + run;
           return k < offsets_[face + 1] ? counts_[k] : 0;

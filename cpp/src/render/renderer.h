@@ -40,12 +40,15 @@ struct RendererOptions {
   DegenerateStrategy degenerate = DegenerateStrategy::kDefault;
   double degenerate_epsilon = 0;  // 0: the precision's default
   int threads = 1;
+  WorkSplit work_split = WorkSplit::kVisibleFaces;  // VF family only: how threads share a frame
+  int tile_size = 32;                               // pixels per tile side (kImageTiles)
   // VF family only: trace just this many visible faces whose rays cross at most
   // subset_max_crossings faces (the thesis's 32-face cache study); 0 traces every face.
   int face_subset = 0;
   long subset_max_crossings = 200;
   static RendererOptions FromScene(const Scene& s) {
-    return {s.precision, s.degenerate, s.degenerate_epsilon, s.threads, s.face_subset, s.subset_max_crossings};
+    return {s.precision, s.degenerate,    s.degenerate_epsilon, s.threads,
+            s.work_split, s.tile_size, s.face_subset,       s.subset_max_crossings};
   }
 };
 

@@ -51,7 +51,7 @@
 //     overlaps).
 // The frame buffer (16 B/pixel) belongs to the caller and is not counted here.
 //
-// Threads: see VfRayParallelism in render/vfray.h.
+// Threads: see WorkSplit in scene/scene.h (groups of visible faces, or image tiles).
 #include "render/vfray.h"
 
 #include <algorithm>
@@ -71,6 +71,7 @@
 #include "render/mixed_renderers.h"
 #include "render/ray_accumulator.h"
 #include "render/run_compositor.h"
+#include "render/tile_bins.h"
 #include "render/screen_vertex.h"
 #include "render/traversal.h"
 
@@ -154,7 +155,7 @@ class VfRayRenderer final : public Renderer {
       return a.depth != b.depth ? a.depth < b.depth : a.key < b.key;
     });
 
-    const bool tiles = vf_.parallelism == VfRayParallelism::kImageTiles;
+    const bool tiles = options_.work_split == WorkSplit::kImageTiles;
     // Tiles never share a pixel; visible-face groups do, so only they need the locking mode.
     compositor_.Reset(W, H, !tiles && threads_ > 1);
     ray_flags_.assign((static_cast<std::size_t>(W) * H + 63) / 64, 0);
@@ -170,14 +171,14 @@ class VfRayRenderer final : public Renderer {
           Pass(workers_[worker], ctx, visible_[i].key, 0, 0, W, H);
       });
     } else {
-      const int ts = std::max(1, vf_.tile_size);
-      BuildTileBins(W, H, ts);
-      const int tw = (W + ts - 1) / ts;
-      ParallelFor(bin_offsets_.size() - 1, threads_, [&](std::size_t tile, int worker) {
-        const int x0 = static_cast<int>(tile % tw) * ts, y0 = static_cast<int>(tile / tw) * ts;
-        const int x1 = std::min(W, x0 + ts), y1 = std::min(H, y0 + ts);
-        for (uint32_t b = bin_offsets_[tile]; b < bin_offsets_[tile + 1]; ++b)
-          Pass(workers_[worker], ctx, visible_[bin_items_[b]].key, x0, y0, x1, y1);
+      const int ts = std::max(1, options_.tile_size);
+      tiles_.Build(W, H, ts, visible_.size(), [&](std::size_t i) {
+        const auto o = LocalFaceVertices(mesh_->tets[visible_[i].key >> 2], visible_[i].key & 3);
+        return ScreenBox(sv_[o[0]], sv_[o[1]], sv_[o[2]]);
+      });
+      ParallelFor(tiles_.NumTiles(), threads_, [&](std::size_t tile, int worker) {
+        const TileRect r = tiles_.Rect(tile);
+        for (const uint32_t i : tiles_.Faces(tile)) Pass(workers_[worker], ctx, visible_[i].key, r.x0, r.y0, r.x1, r.y1);
       });
     }
     compositor_.Resolve(image, frame.scene.termination_opacity);
@@ -203,7 +204,7 @@ class VfRayRenderer final : public Renderer {
     ledger_.Set("computed_faces", peak_sum * sizeof(ComputedFace), true);
     ledger_.Set("run_compositor", compositor_.Bytes(), true);
     ledger_.Set("ray_flags", ray_flags_.size() * sizeof(uint64_t), true);
-    if (tiles) ledger_.Set("tile_bins", (bin_offsets_.size() + bin_items_.size()) * sizeof(uint32_t), true);
+    if (tiles) ledger_.Set("tile_bins", tiles_.Bytes(), true);
   }
 
  private:
@@ -542,39 +543,6 @@ class VfRayRenderer final : public Renderer {
     return false;
   }
 
-  // For each tile, the visible faces whose pixel bounding box overlaps it, in depth order.
-  void BuildTileBins(int W, int H, int ts) {
-    const int tw = (W + ts - 1) / ts, th = (H + ts - 1) / ts;
-    bin_offsets_.assign(static_cast<std::size_t>(tw) * th + 1, 0);
-    auto tile_range = [&](uint32_t key, int& x0, int& x1, int& y0, int& y1) {
-      const auto o = LocalFaceVertices(mesh_->tets[key >> 2], key & 3);
-      const auto &a = sv_[o[0]], &b = sv_[o[1]], &c = sv_[o[2]];
-      const double px0 = std::max(0.0, std::ceil(double(std::min({a.x, b.x, c.x}))));
-      const double px1 = std::min(W - 1.0, std::floor(double(std::max({a.x, b.x, c.x}))));
-      const double py0 = std::max(0.0, std::ceil(double(std::min({a.y, b.y, c.y}))));
-      const double py1 = std::min(H - 1.0, std::floor(double(std::max({a.y, b.y, c.y}))));
-      if (!(px0 <= px1 && py0 <= py1)) return false;
-      x0 = static_cast<int>(px0) / ts, x1 = static_cast<int>(px1) / ts;
-      y0 = static_cast<int>(py0) / ts, y1 = static_cast<int>(py1) / ts;
-      return true;
-    };
-    for (const VisibleFace& vf : visible_) {
-      int x0, x1, y0, y1;
-      if (!tile_range(vf.key, x0, x1, y0, y1)) continue;
-      for (int ty = y0; ty <= y1; ++ty)
-        for (int tx = x0; tx <= x1; ++tx) ++bin_offsets_[static_cast<std::size_t>(ty) * tw + tx + 1];
-    }
-    for (std::size_t i = 1; i < bin_offsets_.size(); ++i) bin_offsets_[i] += bin_offsets_[i - 1];
-    bin_items_.resize(bin_offsets_.back());
-    std::vector<uint32_t> fill(bin_offsets_.begin(), bin_offsets_.end() - 1);
-    for (uint32_t i = 0; i < visible_.size(); ++i) {
-      int x0, x1, y0, y1;
-      if (!tile_range(visible_[i].key, x0, x1, y0, y1)) continue;
-      for (int ty = y0; ty <= y1; ++ty)
-        for (int tx = x0; tx <= x1; ++tx) bin_items_[fill[static_cast<std::size_t>(ty) * tw + tx]++] = i;
-    }
-  }
-
   RendererOptions options_;
   VfRayOptions vf_;
   DegenerateStrategy strategy_;
@@ -589,7 +557,7 @@ class VfRayRenderer final : public Renderer {
   std::vector<VisibleFace> visible_;
   RunCompositor compositor_;
   std::vector<uint64_t> ray_flags_;  // one bit per pixel: some run has started there
-  std::vector<uint32_t> bin_offsets_, bin_items_;
+  TileBins tiles_;
 };
 
 }  // namespace

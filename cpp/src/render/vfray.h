@@ -1,6 +1,6 @@
-// VF-Ray's factory with the choices the registry does not expose: how a frame is split between
-// threads, and an observer of each visible face's pass (for tests of the computedFaces list).
-// The registry's MakeVfRayRenderer(options) is this with the defaults.
+// VF-Ray's factory with what the registry does not expose: an observer of each visible face's
+// pass (for tests of the computedFaces list). The registry's MakeVfRayRenderer(options) is this
+// with no observer; how threads split a frame is RendererOptions::work_split.
 #pragma once
 
 #include <cstddef>
@@ -13,17 +13,7 @@
 
 namespace tetcast {
 
-enum class VfRayParallelism {
-  // Groups of consecutive visible faces (in depth order) handed out dynamically; each worker has
-  // its own computedFaces and cell slots, and the run compositor runs in concurrent mode. The
-  // thesis's own view of VF-Ray's parallelism: the visible face is the unit of work.
-  kVisibleFaceGroups,
-  // Square image tiles handed out dynamically; each worker walks, tile by tile, the visible faces
-  // that overlap its tile in depth order, rasterized to the tile. No two workers touch a pixel.
-  kImageTiles,
-};
-
-// What one pass (one visible face, or one visible face within one tile) leaves behind. Face keys
+// What one pass (one visible face, or one visible face within one image tile) leaves behind. Face keys
 // are cell * 4 + local face.
 struct VfRayPass {
   uint32_t visible_face = 0;              // key of the visible face
@@ -34,8 +24,6 @@ struct VfRayPass {
 };
 
 struct VfRayOptions {
-  VfRayParallelism parallelism = VfRayParallelism::kVisibleFaceGroups;
-  int tile_size = 32;  // pixels per tile side (kImageTiles)
   // Called after each pass on the worker that made it. Costs a scan of all cell slots per pass:
   // for tests on small meshes only.
   std::function<void(const VfRayPass&)> on_pass;

@@ -156,7 +156,7 @@ void Apply(Scene& s, const YAML::Node& root, const std::string& file, const std:
   CheckKeys(root,
             {"extends", "description", "camera", "image", "background", "transfer_function", "scalar_range",
              "length_unit", "extinction_scale", "integrator", "termination_opacity", "precision", "degenerate",
-             "quantize", "threads", "max_steps_per_ray", "visible_face_subset"},
+             "quantize", "threads", "work_split", "max_steps_per_ray", "visible_face_subset"},
             file, "");
   if (root["extends"]) {
     if (depth > 8) throw InputError(file, "extends", "chain is too deep (a cycle?)");
@@ -246,6 +246,16 @@ void Apply(Scene& s, const YAML::Node& root, const std::string& file, const std:
   if (root["threads"]) {
     s.threads = As<int>(root["threads"], file, "threads");
     if (s.threads < 1 || s.threads > 1024) throw InputError(file, "threads", "must be in [1, 1024]");
+  }
+  if (root["work_split"]) {
+    const YAML::Node v = root["work_split"];
+    CheckKeys(v, {"mode", "tile_size"}, file, "work_split");
+    if (v["mode"])
+      s.work_split = AsEnum<WorkSplit>(
+          v["mode"], {{"visible-faces", WorkSplit::kVisibleFaces}, {"image-tiles", WorkSplit::kImageTiles}}, file,
+          "work_split.mode");
+    if (v["tile_size"]) s.tile_size = As<int>(v["tile_size"], file, "work_split.tile_size");
+    if (s.tile_size < 1 || s.tile_size > 4096) throw InputError(file, "work_split.tile_size", "must be in [1, 4096]");
   }
   if (root["visible_face_subset"]) {
     const YAML::Node v = root["visible_face_subset"];
@@ -354,6 +364,8 @@ std::string DefaultSceneDir() {
 }
 
 std::string ToString(Precision p) { return p == Precision::kFloat ? "float" : "double"; }
+
+std::string ToString(WorkSplit w) { return w == WorkSplit::kVisibleFaces ? "visible-faces" : "image-tiles"; }
 
 std::string ToString(DegenerateStrategy d) {
   switch (d) {

@@ -20,6 +20,13 @@ enum class Precision { kFloat, kDouble };
 enum class LengthUnit { kWorld, kLongestEdge, kDiagonal };
 enum class Quantize { kRound, kTruncate };
 
+// How the VF family (vfray, evfray, evfray-fast) splits a frame between threads (thesis chapter 9).
+// The other renderers split by image rows whatever this says.
+enum class WorkSplit {
+  kVisibleFaces,  // groups of visible faces handed out dynamically; workers may share a pixel
+  kImageTiles,    // square tiles handed out dynamically; each visible face rasterized per tile
+};
+
 // How a ray caster treats rays that hit a vertex or an edge (thesis figure 5.2).
 enum class DegenerateStrategy {
   kDefault,  // the algorithm's published choice (Bunyk: none; ME-Ray, EME-Ray, VF-Ray: Use-set
@@ -47,6 +54,8 @@ struct Scene {
   double degenerate_epsilon = 0;     // barycentric; 0: the precision's default (render/traversal.h)
   Quantize quantize = Quantize::kRound;
   int threads = 1;
+  WorkSplit work_split = WorkSplit::kVisibleFaces;  // work_split.mode
+  int tile_size = 32;                               // work_split.tile_size (pixels per side)
   long max_steps_per_ray = 0;        // 0: automatic (a bound derived from the mesh size)
   int face_subset = 0;               // visible_face_subset.count (VF family; 0: all faces)
   long subset_max_crossings = 200;   // visible_face_subset.max_crossings
@@ -68,6 +77,7 @@ Scene SceneFromYaml(const std::string& yaml, const std::string& name = "inline",
 std::string DefaultSceneDir();
 
 std::string ToString(Precision p);
+std::string ToString(WorkSplit w);
 std::string ToString(DegenerateStrategy d);
 std::string ToString(LengthUnit u);
 

@@ -1,0 +1,84 @@
+// The VF family's image-tile split (WorkSplit::kImageTiles): the image cut into square tiles, and
+// for each tile the visible faces whose pixel bounding box overlaps it, in the order the faces
+// were given (depth order for VF-Ray and EVF-Ray, curve order for evfray-fast). Each worker takes
+// a whole tile and rasterizes each of its faces inside the tile only (RasterizeTriangleInRect),
+// so no two workers ever touch a pixel and the compositor needs no locking.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace tetcast {
+
+struct TileRect {
+  int x0, y0, x1, y1;  // the pixels [x0, x1) x [y0, y1)
+};
+
+class TileBins {
+ public:
+  // box_of(i) gives face i's screen bounding box {min x, max x, min y, max y}; pixel centres are
+  // the integer coordinates, so the face can cover pixels ceil(min) .. floor(max) only.
+  template <typename BoxOf>
+  void Build(int width, int height, int tile_size, std::size_t num_faces, BoxOf box_of) {
+    width_ = width, height_ = height, size_ = std::max(1, tile_size);
+    across_ = (width + size_ - 1) / size_;
+    const int down = (height + size_ - 1) / size_;
+    offsets_.assign(static_cast<std::size_t>(across_) * down + 1, 0);
+    // Two passes over the faces (count, then fill) instead of a vector per tile.
+    for (int pass = 0; pass < 2; ++pass) {
+      std::vector<uint32_t> fill;
+      if (pass == 1) {
+        for (std::size_t i = 1; i < offsets_.size(); ++i) offsets_[i] += offsets_[i - 1];
+        items_.resize(offsets_.back());
+        fill.assign(offsets_.begin(), offsets_.end() - 1);
+      }
+      for (std::size_t i = 0; i < num_faces; ++i) {
+        const std::array<double, 4> b = box_of(i);
+        const double px0 = std::max(0.0, std::ceil(b[0])), px1 = std::min(width - 1.0, std::floor(b[1]));
+        const double py0 = std::max(0.0, std::ceil(b[2])), py1 = std::min(height - 1.0, std::floor(b[3]));
+        if (!(px0 <= px1 && py0 <= py1)) continue;  // covers no pixel (or a NaN vertex)
+        const int tx0 = static_cast<int>(px0) / size_, tx1 = static_cast<int>(px1) / size_;
+        const int ty0 = static_cast<int>(py0) / size_, ty1 = static_cast<int>(py1) / size_;
+        for (int ty = ty0; ty <= ty1; ++ty)
+          for (int tx = tx0; tx <= tx1; ++tx) {
+            const std::size_t tile = static_cast<std::size_t>(ty) * across_ + tx;
+            if (pass == 0)
+              ++offsets_[tile + 1];
+            else
+              items_[fill[tile]++] = static_cast<uint32_t>(i);
+          }
+      }
+    }
+  }
+
+  std::size_t NumTiles() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
+  TileRect Rect(std::size_t tile) const {
+    const int x0 = static_cast<int>(tile % across_) * size_, y0 = static_cast<int>(tile / across_) * size_;
+    return {x0, y0, std::min(width_, x0 + size_), std::min(height_, y0 + size_)};
+  }
+  // The faces overlapping the tile, as indices into the list given to Build.
+  std::span<const uint32_t> Faces(std::size_t tile) const {
+    return {items_.data() + offsets_[tile], items_.data() + offsets_[tile + 1]};
+  }
+  // (face, tile) passes in all: more than the faces when tiles cut faces.
+  std::size_t NumPasses() const { return items_.size(); }
+  std::size_t Bytes() const { return (offsets_.size() + items_.size()) * sizeof(uint32_t); }
+
+ private:
+  int width_ = 0, height_ = 0, size_ = 1, across_ = 1;
+  std::vector<uint32_t> offsets_, items_;
+};
+
+// A triangle's screen bounding box in the form TileBins::Build wants.
+template <typename V>
+std::array<double, 4> ScreenBox(const V& a, const V& b, const V& c) {
+  return {double(std::min({a.x, b.x, c.x})), double(std::max({a.x, b.x, c.x})), double(std::min({a.y, b.y, c.y})),
+          double(std::max({a.y, b.y, c.y}))};
+}
+
+}  // namespace tetcast
