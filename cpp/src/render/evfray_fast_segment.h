@@ -105,12 +105,14 @@ class TfSampler {
   acc.a = MulAdd(w, s.a, acc.a);
 }
 
-// Segment policies: Sample is what is kept of a segment end.
+// Segment policies: Sample is what is kept of a segment end. Forced inline: GCC otherwise calls
+// PsiSegment::Segment out of line (about 35 instructions a step more on blunt; the frame time
+// did not change measurably either way, docs/performance.md).
 struct ThesisSegment {
   using Sample = TfSample;
   TfSampler tf;
-  Sample At(double t) const { return tf.At(t); }
-  SegmentColor Segment(const Sample& f, const Sample& b, double len) const {
+  [[gnu::always_inline]] Sample At(double t) const { return tf.At(t); }
+  [[gnu::always_inline]] SegmentColor Segment(const Sample& f, const Sample& b, double len) const {
     const double x = 0.5 * (f.tau + b.tau) * len;
     const double alpha = 1 - ExpMinus(x);  // alpha's absolute error stays ~1e-16, plenty for colour
     const double h = 0.5 * alpha;
@@ -123,8 +125,8 @@ struct PsiSegment {
   TfSampler tf;
   const PsiTable* table;
   bool nearest;
-  Sample At(double t) const { return tf.At(t); }
-  SegmentColor Segment(const Sample& f, const Sample& b, double len) const {
+  [[gnu::always_inline]] Sample At(double t) const { return tf.At(t); }
+  [[gnu::always_inline]] SegmentColor Segment(const Sample& f, const Sample& b, double len) const {
     const double df = f.tau * len, db = b.tau * len;
     const double zeta = ExpMinus(0.5 * (df + db));
     const double alpha = 1 - zeta;
