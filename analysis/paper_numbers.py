@@ -231,9 +231,11 @@ PERFORMANCE_KEYS = {  # key: column of tables/performance_summary.csv
     "fast.ir_per_step": "evfray-fast_ir_per_step",
     "fast.bytes_ratio": "evfray-fast_bytes_ratio",
     "fast.speedup": "evfray-fast_t2_speedup",
+    "fast.tiles_speedup": "evfray-fast_t2_tiles_speedup",
     "evfray.vs_authors": "evfray_vs_authors",
     "evfray.vs_vtk_bunyk": "evfray_vs_vtk_bunyk",
     "evfray.speedup": "evfray_t2_speedup",
+    "evfray.tiles_speedup": "evfray_t2_tiles_speedup",
 }
 
 

@@ -1,10 +1,12 @@
 """Stage "performance" (rules/performance.smk, `make performance`): issue 8's table. Every renderer on
 the authors' own scene (``--scene peer-vfray``), single and multi-thread:
 
-- frame time: one ``tetcast-bench`` process per (dataset, size, threads) holding every algorithm's
-  case (the VF family's default work split, groups of visible faces), plus, on more than one
-  thread, one process for ``tile_algorithms`` with ``work_split: image-tiles``; repetitions interleaved at random (Google Benchmark's ``--benchmark_enable_random_interleaving``)
-  so that a shared machine's load falls on all of them alike; the median over repetitions;
+- frame time: one ``tetcast-bench`` process per (dataset, size) holding a case for every algorithm
+  on every thread count (``ALGORITHM@tN``; the VF family's default work split, groups of visible
+  faces), plus, above one thread, ``tile_algorithms`` with ``work_split: image-tiles``
+  (``ALGORITHM@tN-tiles``); repetitions interleaved at random (Google Benchmark's ``--benchmark_enable_random_interleaving``)
+  so that a shared machine's load falls on all of them alike, and a speedup is the ratio of two
+  medians from one run; the median over repetitions;
 - instructions per tet step: ``tetcast render`` under Callgrind with collection limited to the frame
   (``--collect-atstart=no``; cpp/src/measure/callgrind_region.h), single thread, at one size;
 - bytes: the renderer's own structures at their peak (its memory ledger), against the bytes of the
@@ -13,8 +15,7 @@ the authors' own scene (``--scene peer-vfray``), single and multi-thread:
   authors' EVF-Ray code, VTK's Bunyk; ../shared/docs/PEER_SCENES.md), and the thread speedup.
 
 Outputs, under the results directory:
-  performance/time/<dataset>-<size>-t<threads>.json   Google Benchmark's JSON of one process
-  performance/time/<dataset>-<size>-t<threads>-tiles.json   the same for the image-tile split
+  performance/time/<dataset>-<size>.json            Google Benchmark's JSON of one process
   performance/ir/<dataset>-<algorithm>.json           Ir, steps and the metrics of one Callgrind run
   tables/performance.{csv,md,tex}
   tables/performance_summary.{csv,md,tex}   the paper's view: evfray and evfray-fast per dataset and size
@@ -94,14 +95,24 @@ def parse_settings(section: Mapping[str, Any] | None) -> PerformanceSettings:
     )
 
 
-# Work splits as the scene key work_split.mode names them; the tile split's files end in "-tiles".
+# Work splits as the scene key work_split.mode names them; a case variant "tN-tiles" is the tile split.
 FACES, TILES = "visible-faces", "image-tiles"
-TIME_STEM = re.compile(r"^(?P<dataset>.+)-(?P<size>\d+)-t(?P<threads>\d+)(?P<tiles>-tiles)?$")
+TIME_STEM = re.compile(r"^(?P<dataset>.+)-(?P<size>\d+)$")
+VARIANT = re.compile(r"^t(?P<threads>\d+)(?P<tiles>-tiles)?$")
 
 
-def time_path(results: str, dataset: str, size: int, threads: int, split: str = FACES) -> str:
-    suffix = "-tiles" if split == TILES else ""
-    return os.path.join(results, "performance", "time", f"{dataset}-{size}-t{threads}{suffix}.json")
+def time_path(results: str, dataset: str, size: int) -> str:
+    return os.path.join(results, "performance", "time", f"{dataset}-{size}.json")
+
+
+def variants(p: PerformanceSettings) -> list[tuple[str, int, str]]:
+    """(algorithm, threads, split) of every timed case of one process."""
+    out = [(a, t, FACES) for t in p.threads for a in p.algorithms]
+    return out + [(a, t, TILES) for t in p.threads if t > 1 for a in p.tile_algorithms]
+
+
+def case_variant(threads: int, split: str) -> str:
+    return f"t{threads}" + ("-tiles" if split == TILES else "")
 
 
 def ir_path(results: str, dataset: str, algorithm: str) -> str:
@@ -118,44 +129,36 @@ def targets(p: PerformanceSettings, results: str) -> list[str]:
 
 
 def time_inputs(p: PerformanceSettings, results: str) -> list[str]:
-    out = [time_path(results, d, s, t) for d in p.datasets for s in p.sizes for t in p.threads]
-    if p.tile_algorithms:
-        out += [time_path(results, d, s, t, TILES) for d in p.datasets for s in p.sizes for t in p.threads if t > 1]
-    return out
+    return [time_path(results, d, s) for d in p.datasets for s in p.sizes]
 
 
 def ir_inputs(p: PerformanceSettings, results: str) -> list[str]:
     return [ir_path(results, d, a) for d in p.datasets for a in p.algorithms]
 
 
-def bench_command(bench: str, p: PerformanceSettings, mesh: str, size: int, threads: int, out: str,
-                  split: str = FACES) -> list[str]:
-    cmd = [bench, "--scene", p.scene, "--set", f"threads={threads}"]
-    if split == TILES:
-        cmd += ["--set", f"work_split.mode={TILES}"]
-    for a in (p.tile_algorithms if split == TILES else p.algorithms):
-        cmd += ["--case", f"{a}:{mesh}:{size}"]
+def bench_command(bench: str, p: PerformanceSettings, mesh: str, size: int, out: str) -> list[str]:
+    cmd = [bench, "--scene", p.scene]
+    for a, t, split in variants(p):
+        cmd += ["--case", f"{a}@{case_variant(t, split)}:{mesh}:{size}"]
     return cmd + [
         f"--benchmark_repetitions={p.repetitions}", "--benchmark_enable_random_interleaving=true",
         "--benchmark_format=json", f"--benchmark_out={out}", "--benchmark_out_format=json",
     ]  # fmt: skip
 
 
-def run_bench(bench: str, p: PerformanceSettings, mesh: str, size: int, threads: int, out: str, log: str,
-              split: str = FACES) -> None:
+def run_bench(bench: str, p: PerformanceSettings, mesh: str, size: int, out: str, log: str) -> None:
     """Runs one tetcast-bench process; a case that fails or refuses leaves the others measured
     (Google Benchmark reports it with an error), the JSON is written atomically."""
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="tetcast-perf-") as tmp:
         raw = os.path.join(tmp, "bench.json")
-        cmd = bench_command(bench, p, mesh, size, threads, raw, split)
+        cmd = bench_command(bench, p, mesh, size, raw)
         with open(log, "w", encoding="utf-8") as f:
             f.write(" ".join(cmd) + "\n")
             f.flush()
             proc = subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT)
         if proc.returncode != 0 or not os.path.exists(raw):
-            raise RuntimeError(f"tetcast-bench failed (exit {proc.returncode}) for {mesh} at {size} on {threads} "
-                               f"threads ({split}); see {log}")
+            raise RuntimeError(f"tetcast-bench failed (exit {proc.returncode}) for {mesh} at {size}; see {log}")
         write_text(out, Path(raw).read_text(encoding="utf-8"))
 
 
@@ -189,36 +192,38 @@ def run_callgrind(tetcast: str, mesh: str, dataset: str, algorithm: str, size: i
         write_text(out, json.dumps(record, indent=2) + "\n")
 
 
-def bench_rows(path: str) -> dict[str, dict[str, Any]]:
-    """Per algorithm: median frame time over repetitions and the counters of a bench JSON."""
+def bench_rows(path: str) -> dict[tuple[str, int, str], dict[str, Any]]:
+    """Per (algorithm, threads, split): median frame time over repetitions and the counters of a
+    bench JSON. A case without a variant (render/<algorithm>/<dataset>/<size>) is one thread."""
     data = json.loads(Path(path).read_text(encoding="utf-8"))
     if "benchmarks" not in data:
         raise PerformanceInputError(f"{path}: no 'benchmarks' list (not Google Benchmark JSON)")
-    times: dict[str, list[float]] = {}
-    counters: dict[str, dict[str, Any]] = {}
-    errors: dict[str, str] = {}
+    times: dict[tuple[str, int, str], list[float]] = {}
+    counters: dict[tuple[str, int, str], dict[str, Any]] = {}
+    errors: dict[tuple[str, int, str], str] = {}
     for b in data["benchmarks"]:
         name = b.get("run_name", b.get("name", ""))
         parts = name.split("/")
         if len(parts) < 4 or parts[0] != "render":
             raise PerformanceInputError(f"{path}: unexpected benchmark name {name!r}")
-        algo = parts[1]
+        variant = VARIANT.match(parts[4]) if len(parts) > 4 else None
+        key = (parts[1], int(variant["threads"]), TILES if variant["tiles"] else FACES) if variant else (parts[1], 1, FACES)
         if b.get("error_occurred"):
-            errors[algo] = str(b.get("error_message", "error"))
+            errors[key] = str(b.get("error_message", "error"))
             continue
         if b.get("run_type", "iteration") != "iteration":
             continue
         unit = {"ms": 1e-3, "us": 1e-6, "ns": 1e-9, "s": 1.0}[b.get("time_unit", "ms")]
-        times.setdefault(algo, []).append(float(b["real_time"]) * unit)
-        counters[algo] = b
-    out: dict[str, dict[str, Any]] = {}
-    for algo, ts in times.items():
-        c = counters[algo]
-        out[algo] = {"frame_s": statistics.median(ts), "frame_s_min": min(ts), "repetitions": len(ts),
+        times.setdefault(key, []).append(float(b["real_time"]) * unit)
+        counters[key] = b
+    out: dict[tuple[str, int, str], dict[str, Any]] = {}
+    for key, ts in times.items():
+        c = counters[key]
+        out[key] = {"frame_s": statistics.median(ts), "frame_s_min": min(ts), "repetitions": len(ts),
                      "tet_steps": c.get("tet_steps"), "rays": c.get("rays"), "rays_lost": c.get("rays_lost"),
                      "bytes_total": c.get("bytes_total"), "framebuffer_bytes": c.get("framebuffer_bytes")}
-    for algo, msg in errors.items():
-        out.setdefault(algo, {"missing_reason": msg})
+    for key, msg in errors.items():
+        out.setdefault(key, {"missing_reason": msg})
     return out
 
 
@@ -238,15 +243,14 @@ def build_table(p: PerformanceSettings, time_files: Sequence[str], ir_files: Seq
         ir[(r["dataset"], r["algorithm"])] = r
     rows = []
     for f in time_files:
-        stem = TIME_STEM.match(Path(f).stem)  # <dataset>-<size>-t<threads>[-tiles]
+        stem = TIME_STEM.match(Path(f).stem)  # <dataset>-<size>
         if not stem:
-            raise PerformanceInputError(f"{f}: not named <dataset>-<size>-t<threads>[-tiles].json")
-        dataset, size_i, threads_i = stem["dataset"], int(stem["size"]), int(stem["threads"])
-        split = TILES if stem["tiles"] else FACES
+            raise PerformanceInputError(f"{f}: not named <dataset>-<size>.json")
+        dataset, size_i = stem["dataset"], int(stem["size"])
         measured = bench_rows(f)
         prov = provenance_of(bench_sha256(f) or "unknown: not in the benchmark context").as_dict()
-        for algo in (p.tile_algorithms if split == TILES else p.algorithms):
-            m = measured.get(algo, {"missing_reason": "not in the benchmark output"})
+        for algo, threads_i, split in variants(p):
+            m = measured.get((algo, threads_i, split), {"missing_reason": "not in the benchmark output"})
             cg = ir.get((dataset, algo), {})
             row: dict[str, Any] = {"dataset": dataset, "size": size_i, "algorithm": algo, "threads": threads_i,
                                    "work_split": split}

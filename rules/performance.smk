@@ -18,39 +18,17 @@ rule performance_time:
         bench=os.path.join(S.repo, PERF.binary),
         mesh=S.result("meshes", "{perf_dataset}.tcm"),
     output:
-        os.path.join(S.results, "performance", "time", "{perf_dataset}-{perf_size}-t{perf_threads}.json"),
+        os.path.join(S.results, "performance", "time", "{perf_dataset}-{perf_size}.json"),
     wildcard_constraints:
         perf_dataset=name_pattern(PERF.datasets),
         perf_size=r"\d+",
-        perf_threads=r"\d+",
     threads: workflow.cores
     resources:
         timing=1,
     log:
-        S.log("performance", "performance_time", "{perf_dataset}-{perf_size}-t{perf_threads}"),
+        S.log("performance", "performance_time", "{perf_dataset}-{perf_size}"),
     run:
-        performance.run_bench(input.bench, PERF, input.mesh, int(wildcards.perf_size), int(wildcards.perf_threads),
-                              output[0], log[0])
-
-
-rule performance_time_tiles:
-    input:
-        bench=os.path.join(S.repo, PERF.binary),
-        mesh=S.result("meshes", "{perf_dataset}.tcm"),
-    output:
-        os.path.join(S.results, "performance", "time", "{perf_dataset}-{perf_size}-t{perf_threads}-tiles.json"),
-    wildcard_constraints:
-        perf_dataset=name_pattern(PERF.datasets),
-        perf_size=r"\d+",
-        perf_threads=r"\d+",
-    threads: workflow.cores
-    resources:
-        timing=1,
-    log:
-        S.log("performance", "performance_time", "{perf_dataset}-{perf_size}-t{perf_threads}-tiles"),
-    run:
-        performance.run_bench(input.bench, PERF, input.mesh, int(wildcards.perf_size), int(wildcards.perf_threads),
-                              output[0], log[0], performance.TILES)
+        performance.run_bench(input.bench, PERF, input.mesh, int(wildcards.perf_size), output[0], log[0])
 
 
 rule performance_ir:

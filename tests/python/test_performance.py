@@ -22,13 +22,16 @@ SETTINGS = performance.parse_settings(SETTINGS_SECTION)
 
 
 def bench_json(path: Path, size: int, times: dict[str, list[float]], steps: int, error: str | None = None) -> str:
+    """``times`` by case, "ALGORITHM@VARIANT" as tetcast-bench names it (no "@": one thread, no variant)."""
     benchmarks = []
-    for algo, ts in times.items():
+    for case, ts in times.items():
+        algo, _, variant = case.partition("@")
+        run = f"render/{algo}/blunt/{size}" + (f"/{variant}" if variant else "")
         for t in ts:
-            benchmarks.append({"name": f"render/{algo}/blunt/{size}/manual_time", "run_name": f"render/{algo}/blunt/{size}",
+            benchmarks.append({"name": f"{run}/manual_time", "run_name": run,
                                "run_type": "iteration", "real_time": t * 1e3, "time_unit": "ms", "tet_steps": steps,
                                "rays": 100, "rays_lost": 0, "bytes_total": 1000, "framebuffer_bytes": 16 * size * size})
-        benchmarks.append({"name": f"render/{algo}/blunt/{size}_median", "run_name": f"render/{algo}/blunt/{size}",
+        benchmarks.append({"name": f"{run}_median", "run_name": run,
                            "run_type": "aggregate", "real_time": 1.0, "time_unit": "ms"})
     if error:
         benchmarks.append({"name": f"render/zsweep/blunt/{size}", "run_name": f"render/zsweep/blunt/{size}",
@@ -49,12 +52,12 @@ def ir_json(path: Path, algo: str, ir_per_step: float | None) -> str:
 
 def make_table(tmp_path: Path) -> pd.DataFrame:
     t = [
-        bench_json(tmp_path / "blunt-512-t1.json", 512, {"evfray": [0.5, 0.4, 9.0], "evfray-fast": [0.1, 0.2, 0.1]}, 1000),
-        bench_json(tmp_path / "blunt-512-t2.json", 512, {"evfray": [0.25, 0.25, 0.3], "evfray-fast": [0.05, 0.06, 0.05]},
+        bench_json(tmp_path / "blunt-512.json", 512, {"evfray@t1": [0.5, 0.4, 9.0], "evfray-fast@t1": [0.1, 0.2, 0.1],
+                                                      "evfray@t2": [0.25, 0.25, 0.3], "evfray-fast@t2": [0.05, 0.06, 0.05]},
                    1000),
-        bench_json(tmp_path / "blunt-1024-t1.json", 1024, {"evfray": [1.6, 1.6, 1.6], "evfray-fast": [0.4, 0.4, 0.4]},
-                   4000),
-        bench_json(tmp_path / "blunt-1024-t2.json", 1024, {"evfray": [0.8, 0.8, 0.8]}, 4000),
+        # A case without a variant is one thread (tetcast-bench's plain names).
+        bench_json(tmp_path / "blunt-1024.json", 1024, {"evfray": [1.6, 1.6, 1.6], "evfray-fast": [0.4, 0.4, 0.4],
+                                                        "evfray@t2": [0.8, 0.8, 0.8]}, 4000),
     ]
     ir = [ir_json(tmp_path / "ir-evfray.json", "evfray", 470.0), ir_json(tmp_path / "ir-fast.json", "evfray-fast", None)]
     return performance.build_table(SETTINGS, t, ir, lambda sha: PROV)
@@ -94,10 +97,10 @@ def test_missing_measurements_are_empty_with_a_reason(tmp_path: Path) -> None:
 
 
 def test_a_failed_case_keeps_its_error_message(tmp_path: Path) -> None:
-    f = bench_json(tmp_path / "blunt-512-t1.json", 512, {"evfray": [0.5]}, 1000, error="refused: too large")
+    f = bench_json(tmp_path / "blunt-512.json", 512, {"evfray": [0.5]}, 1000, error="refused: too large")
     rows = performance.bench_rows(f)
-    assert rows["zsweep"] == {"missing_reason": "refused: too large"}
-    assert rows["evfray"]["frame_s"] == pytest.approx(0.5)
+    assert rows[("zsweep", 1, "visible-faces")] == {"missing_reason": "refused: too large"}
+    assert rows[("evfray", 1, "visible-faces")]["frame_s"] == pytest.approx(0.5)
 
 
 def test_not_benchmark_json_is_an_error_naming_the_file(tmp_path: Path) -> None:
@@ -108,9 +111,10 @@ def test_not_benchmark_json_is_an_error_naming_the_file(tmp_path: Path) -> None:
 
 
 def test_bench_command_holds_every_algorithm_and_interleaves() -> None:
-    cmd = performance.bench_command("tb", SETTINGS, "m.tcm", 512, 2, "out.json")
-    assert cmd.count("--case") == 2 and "evfray-fast:m.tcm:512" in cmd
-    assert "--benchmark_enable_random_interleaving=true" in cmd and "threads=2" in cmd
+    cmd = performance.bench_command("tb", SETTINGS, "m.tcm", 512, "out.json")
+    # Every thread count in one process, so a speedup is a ratio from one run.
+    assert cmd.count("--case") == 4 and "evfray-fast@t1:m.tcm:512" in cmd and "evfray@t2:m.tcm:512" in cmd
+    assert "--benchmark_enable_random_interleaving=true" in cmd
     assert "--benchmark_repetitions=3" in cmd
 
 
@@ -118,9 +122,8 @@ def tiled(tmp_path: Path) -> tuple[performance.PerformanceSettings, pd.DataFrame
     """The same measurements with evfray-fast also timed with the image-tile split on 2 threads."""
     settings = performance.parse_settings({**SETTINGS_SECTION, "tile_algorithms": ["evfray-fast"]})
     t = [
-        bench_json(tmp_path / "blunt-512-t1.json", 512, {"evfray": [0.5], "evfray-fast": [0.1]}, 1000),
-        bench_json(tmp_path / "blunt-512-t2.json", 512, {"evfray": [0.25], "evfray-fast": [0.06]}, 1000),
-        bench_json(tmp_path / "blunt-512-t2-tiles.json", 512, {"evfray-fast": [0.05]}, 1000),
+        bench_json(tmp_path / "blunt-512.json", 512, {"evfray@t1": [0.5], "evfray-fast@t1": [0.1], "evfray@t2": [0.25],
+                                                      "evfray-fast@t2": [0.06], "evfray-fast@t2-tiles": [0.05]}, 1000),
     ]
     return settings, performance.build_table(settings, t, [], lambda sha: PROV)
 
@@ -139,14 +142,14 @@ def test_the_tile_split_is_its_own_row_with_its_speedup(tmp_path: Path) -> None:
 
 def test_tile_inputs_and_command(tmp_path: Path) -> None:
     settings, _ = tiled(tmp_path)
-    ins = performance.time_inputs(settings, "r")
-    assert "r/performance/time/blunt-512-t2-tiles.json" in ins
-    assert not any(p.endswith("-t1-tiles.json") for p in ins)  # one thread has one split
-    cmd = performance.bench_command("tb", settings, "m.tcm", 512, 2, "out.json", performance.TILES)
-    assert "work_split.mode=image-tiles" in cmd and cmd.count("--case") == 1
-    bad = tmp_path / "blunt-512.json"
+    assert performance.time_inputs(settings, "r") == ["r/performance/time/blunt-512.json",
+                                                       "r/performance/time/blunt-1024.json"]
+    cmd = performance.bench_command("tb", settings, "m.tcm", 512, "out.json")
+    assert "evfray-fast@t2-tiles:m.tcm:512" in cmd
+    assert not any("t1-tiles" in c for c in cmd)  # one thread has one split
+    bad = tmp_path / "blunt.json"
     bad.write_text("{}")
-    with pytest.raises(performance.PerformanceInputError, match="blunt-512.json"):
+    with pytest.raises(performance.PerformanceInputError, match="blunt.json"):
         performance.build_table(settings, [str(bad)], [], lambda sha: PROV)
 
 
@@ -167,3 +170,27 @@ def test_summary_has_one_row_per_dataset_and_size_with_the_issue_ratios(tmp_path
     r1024 = s[s["size"] == 1024].iloc[0]
     assert pd.isna(r1024.authors_s) and pd.isna(r1024.evfray_vs_authors)  # no reference time given
     assert pd.isna(r1024["evfray-fast_t2_s"])  # not measured: empty, not 0
+
+
+def test_tetcast_bench_runs_case_variants_in_one_process(tmp_path: Path) -> None:
+    """The real binary: ALGORITHM@tN[-tiles] cases are named render/<algo>/<mesh>/<size>/<variant>
+    and read back by thread count and split; a malformed variant is an error naming the case."""
+    import subprocess
+
+    from conftest import REPO
+
+    bench = REPO / "build" / "bin" / "tetcast-bench"
+    if not bench.exists():
+        pytest.skip("build/bin/tetcast-bench is not built (make build)")
+    out = tmp_path / "b.json"
+    cases = ["evfray@t1:synth:cavity:24", "evfray@t2:synth:cavity:24", "evfray@t2-tiles:synth:cavity:24"]
+    cmd = [str(bench), "--scene", "default", "--benchmark_min_time=0", f"--benchmark_out={out}",
+           "--benchmark_out_format=json"] + [x for c in cases for x in ("--case", c)]
+    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=REPO)
+    assert proc.returncode == 0, proc.stderr
+    rows = performance.bench_rows(str(out))
+    assert set(rows) == {("evfray", 1, "visible-faces"), ("evfray", 2, "visible-faces"), ("evfray", 2, "image-tiles")}
+    steps = {r["tet_steps"] for r in rows.values()}
+    assert len(steps) == 1 and steps.pop() > 0  # the same rays whatever the threads and split
+    bad = subprocess.run([str(bench), "--case", "evfray@2:synth:cavity:24"], capture_output=True, text=True, cwd=REPO)
+    assert bad.returncode != 0 and "evfray@2" in bad.stderr and "tN" in bad.stderr

@@ -1,9 +1,13 @@
-// tetcast-bench: Google Benchmark cases render/<algorithm>/<dataset>/<size>, registered from the
-// command line, timing only the frame (manual time: Renderer::Render), with counters for the
+// tetcast-bench: Google Benchmark cases render/<algorithm>/<dataset>/<size>[/t<threads>[-tiles]],
+// registered from the command line, timing only the frame (manual time: Renderer::Render), with counters for the
 // rates, the bytes of each structure and the degenerate events. Google Benchmark's own flags
 // (--benchmark_repetitions, --benchmark_format=json, --benchmark_out=...) work as usual.
 //
 //   tetcast-bench --case evfray:results/meshes/spx2.tcm:512 [--case ...] [--scene S] [--set K=V]
+//
+// A case's algorithm may carry its own thread count and work split, ALGORITHM@tN or
+// ALGORITHM@tN-tiles (threads=N, and work_split.mode=image-tiles), over the --set overrides: so one
+// process can time one and two threads interleaved, and their ratio comes from one run.
 //
 // The JSON context carries the git commit, compiler, flags and each mesh's sha256.
 #include <benchmark/benchmark.h>
@@ -14,6 +18,8 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <stdexcept>
+#include <string>
 
 #include "core/build_info.h"
 #include "core/checksum.h"
@@ -28,7 +34,29 @@ namespace {
 struct BenchCase {
   std::string algorithm, mesh_path;
   int size = 512;
+  std::string variant;  // "" or "t<threads>" or "t<threads>-tiles"
+  int threads = 0;      // 0: the scene's
+  bool tiles = false;
 };
+
+// ALGORITHM@tN[-tiles] -> threads and split (the case's own overrides).
+void ParseVariant(const std::string& text, BenchCase& c) {
+  const auto at = c.algorithm.find('@');
+  if (at == std::string::npos) return;
+  c.variant = c.algorithm.substr(at + 1);
+  c.algorithm.resize(at);
+  std::string v = c.variant;
+  if (v.size() > 6 && v.compare(v.size() - 6, 6, "-tiles") == 0) c.tiles = true, v.resize(v.size() - 6);
+  std::size_t used = 0;
+  try {
+    if (v.size() < 2 || v[0] != 't') throw std::invalid_argument("no t");
+    c.threads = std::stoi(v.substr(1), &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used + 1 != v.size() || c.threads < 1 || c.threads > 1024)
+    throw InputError("--case", text, "the variant after '@' must be tN or tN-tiles with N in [1, 1024], e.g. evfray@t2-tiles");
+}
 
 BenchCase ParseCase(const std::string& text) {
   // ALGORITHM:MESH:SIZE (MESH may itself contain ':' as in synth:box).
@@ -38,6 +66,7 @@ BenchCase ParseCase(const std::string& text) {
     throw InputError("--case", text, "expected ALGORITHM:MESH:SIZE, e.g. evfray:results/meshes/spx2.tcm:512");
   BenchCase c;
   c.algorithm = text.substr(0, first);
+  ParseVariant(text, c);
   c.mesh_path = text.substr(first + 1, last - first - 1);
   try {
     c.size = std::stoi(text.substr(last + 1));
@@ -61,6 +90,8 @@ void RunCase(benchmark::State& state, BenchCase c, std::string scene_name, std::
   const std::string dir = DefaultSceneDir();
   overrides.push_back("image.width=" + std::to_string(c.size));
   overrides.push_back("image.height=" + std::to_string(c.size));
+  if (c.threads > 0) overrides.push_back("threads=" + std::to_string(c.threads));
+  if (c.tiles) overrides.push_back("work_split.mode=image-tiles");
   std::string scene_file = scene_name;
   if (scene_file.empty()) {
     scene_file = dir + "/" + MeshName(c.mesh_path) + ".yaml";
@@ -105,7 +136,7 @@ int main(int argc, char** argv) {
   CLI::App app{"tetcast-bench: Google Benchmark cases render/<algorithm>/<dataset>/<size>"};
   std::vector<std::string> cases, overrides;
   std::string scene;
-  app.add_option("--case", cases, "ALGORITHM:MESH:SIZE (repeatable)");
+  app.add_option("--case", cases, "ALGORITHM[@tN[-tiles]]:MESH:SIZE (repeatable)");
   app.add_option("--scene", scene, "Scene file or name (default: the dataset's own, else default)");
   app.add_option("--set", overrides, "Scene override KEY=VALUE (repeatable)");
   try {
@@ -130,7 +161,8 @@ int main(int argc, char** argv) {
         const std::string sha = c.mesh_path.rfind("synth:", 0) == 0 ? "synthetic" : tetcast::Sha256File(c.mesh_path);
         benchmark::AddCustomContext("sha256/" + tetcast::MeshName(c.mesh_path), sha);
       }
-      const std::string name = "render/" + c.algorithm + "/" + tetcast::MeshName(c.mesh_path) + "/" + std::to_string(c.size);
+      std::string name = "render/" + c.algorithm + "/" + tetcast::MeshName(c.mesh_path) + "/" + std::to_string(c.size);
+      if (!c.variant.empty()) name += "/" + c.variant;
       benchmark::RegisterBenchmark(name.c_str(), tetcast::RunCase, c, scene, overrides)
           ->UseManualTime()
           ->Unit(benchmark::kMillisecond);

@@ -13,7 +13,6 @@
 #include <algorithm>
 #include <cstring>
 
-#include "core/parallel.h"
 #include "mesh/topology.h"
 #include "render/face_params.h"
 #include "render/pixel_entry_lists.h"
@@ -90,11 +89,7 @@ class BunykRenderer final : public Renderer {
     const Tolerances<Real> tol = MakeTolerances<Real>(options_, depth_extent);
     const int threads = std::max(1, options_.threads);
     std::vector<FrameStats> ws(threads);
-    // Only the footprint's pixels can have entries.
-    ParallelFor(static_cast<std::size_t>(lists_.h), threads, [&](std::size_t row, int worker) {
-      const int py = lists_.y0 + static_cast<int>(row);
-      for (int px = lists_.x0; px < lists_.x0 + lists_.w; ++px) TracePixel(frame, tol, px, py, image, ws[worker]);
-    });
+    ForEachFootprintPixel(lists_, threads, [&](int px, int py, int w) { TracePixel(frame, tol, px, py, image, ws[w]); });
     for (const auto& w : ws) stats.Merge(w);
   }
 

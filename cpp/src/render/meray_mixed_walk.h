@@ -34,7 +34,6 @@
 #include <string>
 #include <vector>
 
-#include "core/parallel.h"
 #include "render/meray_walk.h"
 #include "render/mixed_cells.h"
 #include "render/pixel_entry_lists.h"
@@ -100,11 +99,8 @@ class MeRayMixedRenderer final : public Renderer {
     const int threads = std::max(1, options_.threads);
     faces_.BeginFrame(threads);
     std::vector<Worker> workers(threads);
-    // Only the footprint's pixels can have entries.
-    ParallelFor(static_cast<std::size_t>(lists_.h), threads, [&](std::size_t row, int w) {
-      const int py = lists_.y0 + static_cast<int>(row);
-      for (int px = lists_.x0; px < lists_.x0 + lists_.w; ++px) TracePixel(frame, tol, px, py, w, image, workers[w]);
-    });
+    ForEachFootprintPixel(lists_, threads,
+                          [&](int px, int py, int w) { TracePixel(frame, tol, px, py, w, image, workers[w]); });
     FaceCounters faces;
     for (const Worker& w : workers) {
       stats.Merge(w.stats);

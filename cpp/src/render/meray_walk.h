@@ -54,7 +54,6 @@
 #include <vector>
 
 #include "core/error.h"
-#include "core/parallel.h"
 #include "mesh/topology.h"
 #include "render/face_params.h"
 #include "render/pixel_entry_lists.h"
@@ -166,14 +165,9 @@ class MeRayFamilyRenderer final : public Renderer {
     const Tolerances<Real> tol = MakeTolerances<Real>(options_, depth_extent);
     const int threads = std::max(1, options_.threads);
     faces_.BeginFrame(threads);
-    // Rows are handed out dynamically; every pixel is computed from the same inputs whichever
-    // worker takes it, so the image does not depend on the thread count.
     std::vector<Worker> workers(threads);
-    // Only the footprint's pixels can have entries.
-    ParallelFor(static_cast<std::size_t>(lists_.h), threads, [&](std::size_t row, int w) {
-      const int py = lists_.y0 + static_cast<int>(row);
-      for (int px = lists_.x0; px < lists_.x0 + lists_.w; ++px) TracePixel(frame, tol, px, py, w, image, workers[w]);
-    });
+    ForEachFootprintPixel(lists_, threads,
+                          [&](int px, int py, int w) { TracePixel(frame, tol, px, py, w, image, workers[w]); });
     FaceCounters faces;
     for (const Worker& w : workers) {
       stats.Merge(w.stats);

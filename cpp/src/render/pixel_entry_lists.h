@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/parallel.h"
 #include "mesh/topology.h"
 #include "render/face_params.h"
 #include "render/face_raster.h"
@@ -42,6 +43,18 @@ struct PixelEntryLists {
     begin = offsets[p], end = offsets[p + 1];
   }
 };
+
+// Calls trace(px, py, worker) for every pixel of the footprint (the only pixels that can have
+// entries), with its rows handed out dynamically to `threads` workers (core/parallel.h). The
+// renderers that walk the lists compute each pixel from the same inputs whichever worker takes
+// it, so their images do not depend on the thread count.
+template <typename Real, typename Trace>
+void ForEachFootprintPixel(const PixelEntryLists<Real>& lists, int threads, Trace trace) {
+  ParallelFor(static_cast<std::size_t>(lists.h), threads, [&](std::size_t row, int worker) {
+    const int py = lists.y0 + static_cast<int>(row);
+    for (int px = lists.x0; px < lists.x0 + lists.w; ++px) trace(px, py, worker);
+  });
+}
 
 // Builds the lists for the visible faces. For face k: verts(k, ids, v) fills its 3 vertex ids and
 // screen vertices; depth(k, px, py) gives its depth at a pixel. `faces` holds the face ids.
