@@ -1,6 +1,7 @@
 # `make performance` (issue 8): every renderer on the authors' own scene (configs/scenes/peer-vfray.yaml),
-# single thread and two threads (the VF family with both work splits), at 512 and 1024, on the three datasets the authors timed. Frame time
-# is the median of interleaved repetitions of one tetcast-bench process per (dataset, size, threads);
+# single thread and two threads (the VF family with both work splits), at 512 and 1024, on the three
+# datasets the authors timed. Frame time is the median of interleaved repetitions of one tetcast-bench
+# process per (dataset, size) holding every (renderer, threads, split) case, so speedups come from one run;
 # instructions per tet step come from one Callgrind run per (dataset, renderer) at callgrind_size.
 # Outputs: results/performance/ and results/tables/performance.{csv,md,tex} (analysis/performance.py).
 #
