@@ -154,8 +154,8 @@ TEST(EvfRayFast, ThreadsGiveTheImageOfOneThreadBitForBit) {
     // Both work splits; 16-pixel tiles, so at 96 pixels many faces are cut by tiles.
     for (const std::string split : {"visible-faces", "image-tiles"}) {
       for (const int threads : {2, 3}) {
-        const RenderResult many = RenderMesh("evfray-fast", mesh,
-                                             ReentryScene(threads, "work_split: {mode: " + split + ", tile_size: 16}\n"));
+        const Scene scene = ReentryScene(threads, "work_split: {mode: " + split + ", tile_size: 16}\n");
+        const RenderResult many = RenderMesh("evfray-fast", mesh, scene);
         ExpectSameImage(one.image, many.image, name + " " + split + " with " + std::to_string(threads) + " threads");
         EXPECT_EQ(one.stats.face_crossings, many.stats.face_crossings);
         EXPECT_EQ(one.stats.rays, many.stats.rays);

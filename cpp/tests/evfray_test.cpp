@@ -342,7 +342,8 @@ TEST(evfray, ImageTilesGiveTheImageOfOneThread) {
     const Mesh mesh = MakeSynthMesh(name);
     const RenderResult one = RenderMesh("evfray", mesh, SyntheticScene(128));
     for (const std::string threads : {"2", "3"}) {
-      const Scene tiles = SyntheticScene(128, "threads: " + threads + "\nwork_split: {mode: image-tiles, tile_size: 16}\n");
+      const Scene tiles =
+          SyntheticScene(128, "threads: " + threads + "\nwork_split: {mode: image-tiles, tile_size: 16}\n");
       const RenderResult got = RenderMesh("evfray", mesh, tiles);
       SCOPED_TRACE(name + " tiles x" + threads);
       EXPECT_EQ(got.stats.face_crossings, one.stats.face_crossings);

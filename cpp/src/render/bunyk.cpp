@@ -89,7 +89,8 @@ class BunykRenderer final : public Renderer {
     const Tolerances<Real> tol = MakeTolerances<Real>(options_, depth_extent);
     const int threads = std::max(1, options_.threads);
     std::vector<FrameStats> ws(threads);
-    ForEachFootprintPixel(lists_, threads, [&](int px, int py, int w) { TracePixel(frame, tol, px, py, image, ws[w]); });
+    ForEachFootprintPixel(lists_, threads,
+                          [&](int px, int py, int w) { TracePixel(frame, tol, px, py, image, ws[w]); });
     for (const auto& w : ws) stats.Merge(w);
   }
 

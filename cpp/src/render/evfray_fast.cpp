@@ -178,7 +178,8 @@ class EvfRayFastRenderer final : public Renderer {
     }
     ParallelFor((n + kFacesPerGroup - 1) / kFacesPerGroup, threads, [&](std::size_t g, int worker) {
       const std::size_t end = std::min(n, (g + 1) * kFacesPerGroup);
-      for (std::size_t i = g * kFacesPerGroup; i < end; ++i) TraceFace(visible_[i], whole, workers_[worker], image, policy);
+      for (std::size_t i = g * kFacesPerGroup; i < end; ++i)
+        TraceFace(visible_[i], whole, workers_[worker], image, policy);
     });
   }
 
@@ -212,7 +213,8 @@ class EvfRayFastRenderer final : public Renderer {
     // positive: the pixel lies left of each of its edges.
     const uint32_t a = f.v[0], b = f.v[2], c = f.v[1];
     const long limit = frame_->max_steps_per_ray;
-    RasterizeTriangleInRect(verts_[a], a, verts_[b], b, verts_[c], c, rect.x0, rect.y0, rect.x1, rect.y1, [&](int ix, int iy) {
+    const TileRect& r = rect;
+    RasterizeTriangleInRect(verts_[a], a, verts_[b], b, verts_[c], c, r.x0, r.y0, r.x1, r.y1, [&](int ix, int iy) {
       const Real px = Real(ix), py = Real(iy);
       // The pixel's barycentric weights in the entry face: each vertex's is the edge function of
       // the opposite edge.

@@ -494,17 +494,18 @@ class Kernel {
     const VisibleFaceSetup<Real> s = TFIZ(model_, visible_[i].face);
     uint32_t run = 0;
     // BBox, CVFC, CPxInF.
+    auto trace = [&](int px, int py) {
+      const Real x = Real(px), y = Real(py);
+      Real z, t;
+      CZS(s.params, x, y, z, t);
+      RayAccumulator acc;
+      const RunResult r = Walk<kPinned>(w, s.tet, s.local, x, y, z, t, steps_of(i, run), acc, on_step);
+      ++w.n.boundary_entries;
+      sink(i, run, static_cast<std::size_t>(py) * width_ + px, r, acc);
+      ++run;
+    };
     RasterizeTriangleInRect(*s.v[0], s.id[0], *s.v[1], s.id[1], *s.v[2], s.id[2], rect.x0, rect.y0, rect.x1, rect.y1,
-                            [&](int px, int py) {
-                              const Real x = Real(px), y = Real(py);
-                              Real z, t;
-                              CZS(s.params, x, y, z, t);
-                              RayAccumulator acc;
-                              const RunResult r = Walk<kPinned>(w, s.tet, s.local, x, y, z, t, steps_of(i, run), acc, on_step);
-                              ++w.n.boundary_entries;
-                              sink(i, run, static_cast<std::size_t>(py) * width_ + px, r, acc);
-                              ++run;
-                            });
+                            trace);
     ClnBf(w);
   }
 

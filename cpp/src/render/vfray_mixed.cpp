@@ -103,7 +103,8 @@ class VfRayMixedRenderer final : public Renderer {
       });
       ParallelFor(tiles_.NumTiles(), threads_, [&](std::size_t tile, int worker) {
         const TileRect r = tiles_.Rect(tile);
-        for (const uint32_t i : tiles_.Faces(tile)) Pass(workers_[worker], ctx, visible_[i].key, r.x0, r.y0, r.x1, r.y1);
+        for (const uint32_t i : tiles_.Faces(tile))
+          Pass(workers_[worker], ctx, visible_[i].key, r.x0, r.y0, r.x1, r.y1);
       });
     }
     compositor_.Resolve(image, frame.scene.termination_opacity);
