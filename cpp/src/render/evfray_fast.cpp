@@ -68,7 +68,9 @@ struct Variant {
   }
 };
 
-struct Counters {
+// One per worker, cache-line aligned: side by side in one vector, two workers' counters would
+// share a line that both cores write.
+struct alignas(64) Counters {
   uint64_t crossings = 0, entries = 0, ties = 0, zero_length = 0, step_bound = 0, no_weight = 0;
   evf::Counters run;  // what the run output counts (re-entries)
 };

@@ -173,7 +173,9 @@ struct Counters {
 };
 
 template <typename Real>
-struct Worker {
+// Cache-line aligned: workers sit side by side in one vector and their counters change at every
+// step; unaligned, two workers' counters share a line and the cores fight over it.
+struct alignas(64) Worker {
   std::vector<int32_t> comp_face_tet;            // compFaceTet: 4 slots per tet
   std::vector<FaceParams<Real>> computed_faces;  // computedFaces
   std::vector<uint32_t> computed_slots;          // the compFaceTet slot of each computed face

@@ -7,7 +7,9 @@
 
 namespace tetcast {
 
-struct FrameStats {
+// Cache-line aligned: renderers keep one per worker side by side in a vector, counting at every
+// step, and two workers' counters must not share a line.
+struct alignas(64) FrameStats {
   uint64_t rays = 0;              // pixels whose ray entered the mesh at least once
   uint64_t face_crossings = 0;    // segments integrated (one per cell a ray crosses): "tet steps"
   uint64_t boundary_entries = 0;  // entries into the mesh through a boundary face

@@ -218,7 +218,9 @@ class VfRayRenderer final : public Renderer {
     uint32_t key;
   };
   // What a thread owns: its computedFaces, its cell slots and its counts.
-  struct Worker {
+  // Cache-line aligned: workers sit side by side in one vector and their counters change at every
+  // step; unaligned, two workers' counters shared a line: 2 threads took 45% more CPU than 1.
+  struct alignas(64) Worker {
     std::vector<uint32_t> slots;  // per face key: position in `faces`, or kNone
     std::vector<ComputedFace> faces;  // computedFaces
     std::vector<uint32_t> crossed;    // exit faces of the current pass, only for the observer

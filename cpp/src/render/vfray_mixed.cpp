@@ -141,7 +141,9 @@ class VfRayMixedRenderer final : public Renderer {
     Real depth;  // sum of the vertex depths
     uint32_t key;
   };
-  struct Worker {
+  // Cache-line aligned: workers sit side by side in one vector and their counters change at every
+  // step; unaligned, two workers' counters share a line and the cores fight over it.
+  struct alignas(64) Worker {
     std::vector<uint32_t> slots;      // per facet key: position in `faces`, or kEmpty
     std::vector<ComputedFace> faces;  // computedFaces
     FrameStats stats;

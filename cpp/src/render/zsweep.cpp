@@ -178,7 +178,9 @@ class ZSweepRenderer final : public Renderer {
     uint32_t index;
     Real z;
   };
-  struct Worker {
+  // Cache-line aligned: workers sit side by side in one vector and their counters change at every
+  // step; unaligned, two workers' counters share a line and the cores fight over it.
+  struct alignas(64) Worker {
     SortedPixelLists<Real> lists;
     std::vector<uint64_t> projected;  // one bit per face
     std::vector<uint32_t> pending;    // band pixels whose list holds two or more entries
