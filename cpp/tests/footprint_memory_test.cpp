@@ -2,6 +2,7 @@
 // footprint, and degenerate-ray structures only for the strategy that uses them.
 #include <gtest/gtest.h>
 
+#include "core/parallel.h"
 #include "mesh/synth.h"
 #include "render/run_compositor.h"
 #include "render_test_util.h"
@@ -52,6 +53,30 @@ TEST(FootprintMemory, RunCompositorKeepsFirstRunsAndOrdersLaterOnesAcrossTiles) 
   EXPECT_EQ(image[6].a, 0.0f);  // untouched pixels stay empty
   c.Reset(130, 70);
   EXPECT_EQ(c.TouchedTiles(), 0u);
+}
+
+// Image tiles never share a pixel, but a 64-pixel start-depth tile spans several image tiles: two
+// threads on alternate columns of one compositor tile, every frame creating its tiles afresh.
+// With the one-thread mode here (image tiles used it until 2026-12-13) the tile creation raced
+// and corrupted the heap now and then.
+TEST(FootprintMemory, RunCompositorDisjointPixelsFromTwoThreads) {
+  RunCompositor c;
+  Image image(64, 64);
+  RayAccumulator run;
+  run.Add({0.25, 0, 0, 0.5});
+  for (int frame = 0; frame < 200; ++frame) {
+    image.Clear();
+    c.Reset(64, 64, SharingOf(2, true));
+    ParallelFor(2, 2, [&](std::size_t column, int) {
+      for (std::size_t y = 0; y < 64; ++y)
+        for (std::size_t x = column; x < 64; x += 2) c.AddRun(image, y * 64 + x, 1.0, 2.0, run);
+    });
+    c.Resolve(image, 1.0);
+    ASSERT_EQ(c.TouchedTiles(), 1u) << "frame " << frame;
+    for (std::size_t p = 0; p < image.size(); ++p) ASSERT_FLOAT_EQ(image[p].r, 0.25f) << p;
+  }
+  EXPECT_EQ(SharingOf(1, true), RunSharing::kOneThread);
+  EXPECT_EQ(SharingOf(2, false), RunSharing::kSharedPixels);
 }
 
 TEST(FootprintMemory, UseSetsOnlyForTheUseSetStrategy) {

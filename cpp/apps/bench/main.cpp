@@ -13,13 +13,14 @@
 #include <benchmark/benchmark.h>
 
 #include <CLI/CLI.hpp>
+#include <charconv>
 #include <chrono>
 #include <filesystem>
 #include <cstdio>
 #include <map>
 #include <memory>
-#include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "core/build_info.h"
 #include "core/checksum.h"
@@ -45,17 +46,13 @@ void ParseVariant(const std::string& text, BenchCase& c) {
   if (at == std::string::npos) return;
   c.variant = c.algorithm.substr(at + 1);
   c.algorithm.resize(at);
-  std::string v = c.variant;
-  if (v.size() > 6 && v.compare(v.size() - 6, 6, "-tiles") == 0) c.tiles = true, v.resize(v.size() - 6);
-  std::size_t used = 0;
-  try {
-    if (v.size() < 2 || v[0] != 't') throw std::invalid_argument("no t");
-    c.threads = std::stoi(v.substr(1), &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used + 1 != v.size() || c.threads < 1 || c.threads > 1024)
-    throw InputError("--case", text, "the variant after '@' must be tN or tN-tiles with N in [1, 1024], e.g. evfray@t2-tiles");
+  std::string_view v = c.variant;
+  if (v.ends_with("-tiles")) c.tiles = true, v.remove_suffix(6);
+  const char* end = v.data() + v.size();
+  const bool ok = v.size() >= 2 && v[0] == 't' && std::from_chars(v.data() + 1, end, c.threads).ptr == end;
+  if (!ok || c.threads < 1 || c.threads > 1024)
+    throw InputError("--case", text,
+                     "the variant after '@' must be tN or tN-tiles with N in [1, 1024], e.g. evfray@t2-tiles");
 }
 
 BenchCase ParseCase(const std::string& text) {

@@ -41,9 +41,8 @@ class EvfRayRenderer final : public Renderer {
   void Render(const FrameInput& frame, Image& image, FrameStats& stats) override {
     const int threads = std::max(1, options_.threads);
     kernel_.BeginFrame(frame);
-    // Tiles never share a pixel; visible-face groups do, so only they need the locking mode.
     const WorkSplit split = options_.work_split;
-    out_.Reset(frame.view.width, frame.view.height, threads > 1 && split == WorkSplit::kVisibleFaces);
+    out_.Reset(frame.view.width, frame.view.height, SharingOf(threads, split == WorkSplit::kImageTiles));
     kernel_.template TraceAll<false>(
         threads, split, [&](std::size_t, uint32_t) { return frame.max_steps_per_ray; },
         [&](int worker, std::size_t, uint32_t, std::size_t p, const evf::RunResult& r, const RayAccumulator& acc) {

@@ -101,8 +101,7 @@ class EvfRayFastRenderer final : public Renderer {
     Transform(frame);
     SelectVisible();
     workers_.assign(static_cast<std::size_t>(threads), {});
-    // Tiles never share a pixel; visible-face groups do, so only they need the locking mode.
-    out_.Reset(width_, height_, threads > 1 && options_.work_split == WorkSplit::kVisibleFaces);
+    out_.Reset(width_, height_, SharingOf(threads, options_.work_split == WorkSplit::kImageTiles));
     const auto* thesis = dynamic_cast<const ThesisIntegrator*>(&frame.integrator);
     const auto* psi = dynamic_cast<const PsiIntegrator*>(&frame.integrator);
     if (variant_.devirtualised && thesis) {
@@ -172,9 +171,8 @@ class EvfRayFastRenderer final : public Renderer {
         const BoundaryFace& f = model_.boundary[visible_[i]];
         return ScreenBox(verts_[f.v[0]], verts_[f.v[1]], verts_[f.v[2]]);
       });
-      ParallelFor(tiles_.NumTiles(), threads, [&](std::size_t tile, int worker) {
-        const TileRect rect = tiles_.Rect(tile);
-        for (const uint32_t i : tiles_.Faces(tile)) TraceFace(visible_[i], rect, workers_[worker], image, policy);
+      ForEachTileFace(tiles_, threads, [&](uint32_t i, const TileRect& rect, int worker) {
+        TraceFace(visible_[i], rect, workers_[worker], image, policy);
       });
       return;
     }
@@ -215,8 +213,7 @@ class EvfRayFastRenderer final : public Renderer {
     // positive: the pixel lies left of each of its edges.
     const uint32_t a = f.v[0], b = f.v[2], c = f.v[1];
     const long limit = frame_->max_steps_per_ray;
-    const TileRect& r = rect;
-    RasterizeTriangleInRect(verts_[a], a, verts_[b], b, verts_[c], c, r.x0, r.y0, r.x1, r.y1, [&](int ix, int iy) {
+    auto trace = [&](int ix, int iy) {
       const Real px = Real(ix), py = Real(iy);
       // The pixel's barycentric weights in the entry face: each vertex's is the edge function of
       // the opposite edge.
@@ -236,7 +233,8 @@ class EvfRayFastRenderer final : public Renderer {
       const evf::RunResult r = Walk(f.tet, a, b, c, wa, wb, wc, px, py, z, t, limit, policy, acc, n);
       ++n.entries;
       out_.Add(image, static_cast<std::size_t>(iy) * width_ + ix, r, acc, n.run);
-    });
+    };
+    RasterizeTriangleInRect(verts_[a], a, verts_[b], b, verts_[c], c, rect.x0, rect.y0, rect.x1, rect.y1, trace);
   }
 
   // One run: from the entry face (a, b, c) of `tet`, positively oriented around the pixel, with

@@ -451,9 +451,8 @@ class Kernel {
     // it needs no division and treats zero-volume tets like their neighbours.
     visible_.clear();
     for (uint32_t face : model_.external_faces) {
-      const TetRecord& t = model_.tets[face >> 2];
-      const int* f = kFace[face & 3];
-      const auto &a = model_.vert_list[t.v[f[0]]], &b = model_.vert_list[t.v[f[1]]], &c = model_.vert_list[t.v[f[2]]];
+      const auto [pa, pb, pc] = FaceVertices(face);
+      const auto &a = *pa, &b = *pb, &c = *pc;
       if ((b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y) < 0)
         visible_.push_back({static_cast<float>(std::min({a.z, b.z, c.z})), face});
     }
@@ -534,14 +533,10 @@ class Kernel {
     }
     if (split == WorkSplit::kImageTiles) {
       tiles_.Build(width_, height_, options_.tile_size, n, [&](std::size_t i) {
-        const TetRecord& t = model_.tets[visible_[i].face >> 2];
-        const int* f = kFace[visible_[i].face & 3];
-        return ScreenBox(model_.vert_list[t.v[f[0]]], model_.vert_list[t.v[f[1]]], model_.vert_list[t.v[f[2]]]);
+        const auto [a, b, c] = FaceVertices(visible_[i].face);
+        return ScreenBox(*a, *b, *c);
       });
-      ParallelFor(tiles_.NumTiles(), threads, [&](std::size_t tile, int worker) {
-        const TileRect rect = tiles_.Rect(tile);
-        for (const uint32_t i : tiles_.Faces(tile)) vf(i, rect, worker);
-      });
+      ForEachTileFace(tiles_, threads, [&](uint32_t i, const TileRect& rect, int worker) { vf(i, rect, worker); });
       return;
     }
     const std::size_t groups = (n + kFacesPerGroup - 1) / kFacesPerGroup;
@@ -616,6 +611,13 @@ class Kernel {
   int Height() const { return height_; }
 
  private:
+  // The screen vertices of face `face` (tet * 4 + local), in the face's stored order.
+  std::array<const ScreenVertex<Real>*, 3> FaceVertices(uint32_t face) const {
+    const TetRecord& t = model_.tets[face >> 2];
+    const int* f = kFace[face & 3];
+    return {&model_.vert_list[t.v[f[0]]], &model_.vert_list[t.v[f[1]]], &model_.vert_list[t.v[f[2]]]};
+  }
+
   void EnsureWorkers(int threads) {
     while (workers_.size() < static_cast<std::size_t>(threads)) {
       workers_.emplace_back();
@@ -755,9 +757,10 @@ class Kernel {
 // delivers in visible-face order) and the per-pixel flags for the frame's counts.
 class RunOutput {
  public:
-  void Reset(int width, int height, bool concurrent) {
-    compositor_.Reset(width, height, concurrent);
-    flags_.Reset(static_cast<std::size_t>(width) * height, concurrent);
+  // The flags are atomic with any sharing: a word holds 8 pixels, which two tiles can split.
+  void Reset(int width, int height, RunSharing sharing) {
+    compositor_.Reset(width, height, sharing);
+    flags_.Reset(static_cast<std::size_t>(width) * height, sharing != RunSharing::kOneThread);
   }
   void Add(Image& image, std::size_t p, const RunResult& r, const RayAccumulator& acc, Counters& n) {
     const uint32_t bits =

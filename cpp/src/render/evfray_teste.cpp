@@ -58,7 +58,7 @@ class EvfRayTesteRenderer final : public Renderer {
     kernel_.BeginFrame(frame);  // the same visible faces in the same order as the calibration
     if (offsets_.size() != kernel_.NumVisible() + 1)
       throw std::logic_error("evfray-teste: PrepareFrame was given another frame than Render");
-    out_.Reset(frame.view.width, frame.view.height, threads > 1);
+    out_.Reset(frame.view.width, frame.view.height, SharingOf(threads, false));
     // Always by visible-face groups: the calibration counts are kept per face in pixel order.
     kernel_.template TraceAll<true>(
         threads, WorkSplit::kVisibleFaces,

@@ -28,6 +28,21 @@
 
 namespace tetcast {
 
+// Who calls RunCompositor::AddRun during a frame.
+enum class RunSharing {
+  kOneThread,
+  // Several threads, never on the same pixel (image tiles). The start-depth tiles allocated on
+  // first use are still shared: a 64-pixel compositor tile spans several image tiles.
+  kDisjointPixels,
+  // Several threads, on the same pixels too (groups of visible faces): pixels are locked as well.
+  kSharedPixels,
+};
+
+// The sharing of a frame rendered on `threads` threads with the VF family's work split.
+inline RunSharing SharingOf(int threads, bool image_tiles) {
+  return threads <= 1 ? RunSharing::kOneThread : image_tiles ? RunSharing::kDisjointPixels : RunSharing::kSharedPixels;
+}
+
 class RunCompositor {
  public:
   struct Run {
@@ -35,10 +50,10 @@ class RunCompositor {
     float r, g, b, a;
   };
 
-  // `concurrent`: AddRun may be called for the same pixel from several threads (work split by
-  // groups of visible faces); pixels are then locked in stripes.
-  void Reset(int width, int height, bool concurrent = false) {
-    concurrent_ = concurrent;
+  // `sharing`: see RunSharing; with kSharedPixels, pixels are locked in stripes.
+  void Reset(int width, int height, RunSharing sharing = RunSharing::kOneThread) {
+    lock_pixels_ = sharing == RunSharing::kSharedPixels;
+    concurrent_ = sharing != RunSharing::kOneThread;
     width_ = static_cast<std::size_t>(width);
     height_ = static_cast<std::size_t>(height);
     tiles_x_ = (width_ + kTile - 1) / kTile;
@@ -55,7 +70,7 @@ class RunCompositor {
   void AddRun(Image& image, std::size_t p, double z0, double /*z1*/, const RayAccumulator& run) {
     if (run.a <= 0) return;
     std::unique_lock<std::mutex> stripe;
-    if (concurrent_) stripe = std::unique_lock<std::mutex>(stripes_[p % kStripes]);
+    if (lock_pixels_) stripe = std::unique_lock<std::mutex>(stripes_[p % kStripes]);
     float& start = StartDepth(p);
     if (std::isnan(start)) {
       start = static_cast<float>(z0);
@@ -130,7 +145,8 @@ class RunCompositor {
     return tile;
   }
 
-  bool concurrent_ = false;
+  bool concurrent_ = false;   // several threads: start-depth tiles are created under tile_mutex_
+  bool lock_pixels_ = false;  // and several on one pixel: the pixel stripes are locked too
   std::size_t width_ = 0, height_ = 0, tiles_x_ = 0;
   std::size_t owned_floats_ = 0;
   std::mutex stripes_[kStripes];

@@ -13,6 +13,8 @@
 #include <span>
 #include <vector>
 
+#include "core/parallel.h"
+
 namespace tetcast {
 
 struct TileRect {
@@ -65,14 +67,23 @@ class TileBins {
   std::span<const uint32_t> Faces(std::size_t tile) const {
     return {items_.data() + offsets_[tile], items_.data() + offsets_[tile + 1]};
   }
-  // (face, tile) passes in all: more than the faces when tiles cut faces.
-  std::size_t NumPasses() const { return items_.size(); }
   std::size_t Bytes() const { return (offsets_.size() + items_.size()) * sizeof(uint32_t); }
 
  private:
   int width_ = 0, height_ = 0, size_ = 1, across_ = 1;
   std::vector<uint32_t> offsets_, items_;
 };
+
+// Calls visit(face, rect, worker) for each face of each tile, the tiles handed out dynamically to
+// `threads` workers (core/parallel.h), a tile's faces in their order; `face` indexes the list
+// given to Build and `rect` is the tile.
+template <typename Visit>
+void ForEachTileFace(const TileBins& bins, int threads, Visit visit) {
+  ParallelFor(bins.NumTiles(), threads, [&](std::size_t tile, int worker) {
+    const TileRect rect = bins.Rect(tile);
+    for (const uint32_t face : bins.Faces(tile)) visit(face, rect, worker);
+  });
+}
 
 // A triangle's screen bounding box in the form TileBins::Build wants.
 template <typename V>

@@ -83,7 +83,7 @@ class VfRayMixedRenderer final : public Renderer {
     });
 
     const bool tiles = options_.work_split == WorkSplit::kImageTiles;
-    compositor_.Reset(W, H, !tiles && threads_ > 1);
+    compositor_.Reset(W, H, SharingOf(threads_, tiles));
     ray_flags_.assign((static_cast<std::size_t>(W) * H + 63) / 64, 0);
     for (Worker& w : workers_) w.BeginFrame();
 
@@ -101,10 +101,8 @@ class VfRayMixedRenderer final : public Renderer {
         const auto o = KeyVertices(visible_[i].key);
         return ScreenBox(sv_[o[0]], sv_[o[1]], sv_[o[2]]);
       });
-      ParallelFor(tiles_.NumTiles(), threads_, [&](std::size_t tile, int worker) {
-        const TileRect r = tiles_.Rect(tile);
-        for (const uint32_t i : tiles_.Faces(tile))
-          Pass(workers_[worker], ctx, visible_[i].key, r.x0, r.y0, r.x1, r.y1);
+      ForEachTileFace(tiles_, threads_, [&](uint32_t i, const TileRect& r, int worker) {
+        Pass(workers_[worker], ctx, visible_[i].key, r.x0, r.y0, r.x1, r.y1);
       });
     }
     compositor_.Resolve(image, frame.scene.termination_opacity);
