@@ -75,7 +75,9 @@ LAYOUT_ABSOLUTE = 256
 _PARTIAL = re.compile(r"\.partial-[0-9a-f]+")
 _ISO_DATE = re.compile(r"\d{4}-\d{2}-\d{2}[T ]\d{2}:\d{2}(:\d{2}(\.\d+)?)?Z?")
 _COMMIT = re.compile(r"\b[0-9a-f]{40}\b")
-_NUMBER = re.compile(r"[-+]?\d[\d,.]*(?:[eE][-+]?\d+)?")
+# A number, with "," or LaTeX's "{,}" as thousands separator (a count near 1,000 may be written
+# with one in one run and without in the other).
+_NUMBER = re.compile(r"[-+]?\d(?:[\d,.]|\{,\}(?=\d))*(?:[eE][-+]?\d+)?")
 
 
 def volatile(name: str) -> bool:

@@ -138,3 +138,16 @@ def test_markdown_provenance_columns_and_quoted_evidence_numbers_do_not_count(tm
     (b / "tables" / "claims.csv").write_text("claim,verdict,evidence\n16,fails,time share 99.10%\n")
     (diff,) = compare_dirs(a, b)
     assert "'evidence'" in diff
+
+
+def test_cache_table_counts_either_side_of_a_thousand_are_equal_in_latex(tmp_path):
+    # One run's 1,012 misses are written 1{,}012 and the other's 987 as 987: both are one number.
+    a, b = tmp_path / "a", tmp_path / "b"
+    for root, count in ((a, "1{,}012"), (b, "987")):
+        (root / "tables").mkdir(parents=True)
+        (root / "tables" / "table_8_2.tex").write_text(f"    3 & CmpFc & {count} & 4 & -- \\\\\n")
+    assert compare_dirs(a, b) == []
+    # a word in place of a number still counts
+    (b / "tables" / "table_8_2.tex").write_text("    3 & CmpFc & many & 4 & -- \\\\\n")
+    (diff,) = compare_dirs(a, b)
+    assert diff.startswith("tables/table_8_2.tex:1:")
