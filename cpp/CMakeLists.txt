@@ -99,6 +99,14 @@ if(TETCAST_APPS)
   file(GLOB TETCAST_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/tetcast/*.cpp)
   add_executable(tetcast ${TETCAST_APP_SOURCES})
   target_link_libraries(tetcast PRIVATE tetcast_core CLI11::CLI11)
+  # bin/tetcast.mesh-code: what the workflow's mesh jobs depend on (cmake/mesh_code_stamp.cmake).
+  add_custom_target(tetcast_mesh_code ALL
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+            -DOUTPUT=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tetcast.mesh-code "-DFLAGS=${TETCAST_FLAGS}"
+            "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/mesh_code_stamp.cmake
+    BYPRODUCTS ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tetcast.mesh-code
+    COMMENT "Hashing the mesh code")
   find_package(benchmark REQUIRED)
   add_executable(tetcast-bench ${CMAKE_CURRENT_SOURCE_DIR}/apps/bench/main.cpp)
   target_link_libraries(tetcast-bench PRIVATE tetcast_core CLI11::CLI11 benchmark::benchmark)

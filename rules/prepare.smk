@@ -36,7 +36,7 @@ rule mesh_dataset:
 
 rule mesh_synthetic:
     input:
-        tool=str(S.tetcast),
+        mesh_code=prepare.mesh_code(CTX),
     output:
         S.result("meshes", "synth-{synth}.tcm"),
     log:

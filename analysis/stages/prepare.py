@@ -11,6 +11,7 @@ Outputs, under the results directory:
 from __future__ import annotations
 
 import json
+from pathlib import Path
 from typing import Any
 
 from analysis import atomic, meshes, registry
@@ -49,9 +50,19 @@ def raw_files(ctx: Context, wildcards: Any) -> list[str]:
     return [str(ctx.settings.data_dir / f.path) for f in d.files]
 
 
+def mesh_code(ctx: Context) -> str:
+    """What a mesh job depends on for its code: the build's mesh-code stamp beside the binary
+    (``bin/tetcast.mesh-code``, cpp/cmake/mesh_code_stamp.cmake), which changes only when the
+    code that writes mesh files does, or the binary itself when there is no stamp (a tool built
+    elsewhere), which rebuilds the meshes at every relink."""
+    tool = Path(ctx.settings.tetcast)
+    stamp = tool.with_name(tool.name + ".mesh-code")
+    return str(stamp if stamp.is_file() else tool)
+
+
 def mesh_inputs(ctx: Context, wildcards: Any) -> dict[str, Any]:
     d = ctx.registry[wildcards.dataset]
-    inputs: dict[str, Any] = {"tool": str(ctx.settings.tetcast), "checksums": checksum_path(ctx, d.name)}
+    inputs: dict[str, Any] = {"mesh_code": mesh_code(ctx), "checksums": checksum_path(ctx, d.name)}
     if d.build["method"] == "refine":
         inputs["base"] = mesh_path(ctx, d.build["from"])
     else:

@@ -56,3 +56,18 @@ def test_mesh_inputs_of_a_refined_dataset_is_the_base_mesh(repo: Path) -> None:
     assert inputs["base"] == "results/meshes/spx.tcm" and "raw" not in inputs
     assert prepare.mesh_inputs(ctx, SimpleNamespace(dataset="spx"))["raw"] == ["/nonexistent/spx/spx.vtk"]
     assert "checksums" not in prepare.info_inputs(ctx, SimpleNamespace(mesh="synth-cube"))
+
+
+def test_mesh_jobs_depend_on_the_mesh_code_stamp_when_the_build_wrote_one(repo: Path, tmp_path: Path) -> None:
+    tool = tmp_path / "bin" / "tetcast"
+    tool.parent.mkdir()
+    tool.write_text("binary")
+    config = {**CONFIG, "datasets": [], "tetcast": str(tool)}
+    ctx = workflow.load_context(config, repo, environ={"TETCAST_DATA_DIR": "/nonexistent"})
+    # a tool built elsewhere, without the stamp: the binary itself
+    assert prepare.mesh_inputs(ctx, SimpleNamespace(dataset="spx"))["mesh_code"] == str(tool)
+    (tmp_path / "bin" / "tetcast.mesh-code").write_text("mesh code abc\n")
+    assert prepare.mesh_code(ctx) == str(tmp_path / "bin" / "tetcast.mesh-code")
+    assert prepare.mesh_inputs(ctx, SimpleNamespace(dataset="spx"))["mesh_code"] == prepare.mesh_code(ctx)
+    # mesh_info still runs the tool on the mesh, and reruns with it (it is cheap)
+    assert prepare.info_inputs(ctx, SimpleNamespace(mesh="synth-cube"))["tool"] == str(tool)
