@@ -162,6 +162,9 @@ test-workflow:
 	         figures/fig_7_1.pdf figures/fig_8_1.png; do \
 	  test -s "$$scratch/ci/$$f" || { echo "test-workflow: the CI run made no $$f"; exit 1; }; \
 	done; \
+	printf '\n==> [%s] test-workflow: a finished run has nothing left to do\n' "$$(date +%T)"; \
+	$(SNAKEMAKE) -n --configfile configs/ci.yaml --config results_dir="$$scratch/ci" --cores $(JOBS) 2>&1 \
+	  | grep -q "Nothing to be done" || { echo "test-workflow: a second run of configs/ci.yaml would redo jobs"; exit 1; }; \
 	rm -rf "$$scratch"
 
 test-fuzz:
