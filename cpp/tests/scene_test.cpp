@@ -93,6 +93,16 @@ TEST(Scene, WorkSplitKey) {
   EXPECT_THROW(SceneFromYaml("work_split: {tiles: 8}\n", "x.yaml"), InputError);
 }
 
+TEST(Scene, ZSweepBandsKey) {
+  EXPECT_EQ(SceneFromYaml("threads: 2\n", "x.yaml").zsweep_bands, 0);
+  const Scene s = LoadScene("spx2", RepoSceneDir(), {"zsweep_bands=16"});
+  EXPECT_EQ(s.zsweep_bands, 16);
+  EXPECT_EQ(RendererOptions::FromScene(s).zsweep_bands, 16);
+  EXPECT_THROW(SceneFromYaml("zsweep_bands: -1\n", "x.yaml"), InputError);
+  EXPECT_THROW(SceneFromYaml("zsweep_bands: 70000\n", "x.yaml"), InputError);
+  EXPECT_THROW(SceneFromYaml("zsweep_bands: many\n", "x.yaml"), InputError);
+}
+
 TEST(Scene, TransferFunctionFromItsOwnFile) {
   testing::TempDir dir;
   std::ofstream(dir.File("tf.yaml")) << "points: [[0, 0, 0, 0, 0], [1, 1, 1, 1, 3]]\n";

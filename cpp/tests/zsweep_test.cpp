@@ -10,6 +10,7 @@
 #include "io/plot3d.h"
 #include "mesh/structured_grid.h"
 #include "mesh/synth.h"
+#include "render/registry.h"
 #include "render/zsweep.h"
 #include "render_test_util.h"
 #include "test_data.h"
@@ -90,6 +91,27 @@ TEST(ZSweep, BandsAndThreadsGiveTheSameImageAsOneThread) {
   // Many thin bands on one thread: faces straddle band edges everywhere.
   const RenderResult thin = RenderZSweep(mesh, ZScene(120), ZSweepOptions{.bands = 37});
   EXPECT_TRUE(SameImage(one.image, thin.image));
+}
+
+// The scene key reaches the registry's renderer: bands on one thread give the same image with
+// smaller per-pixel lists (each band keeps only its own pixels' entries).
+TEST(ZSweep, SceneBandsGiveTheSameImageWithSmallerLists) {
+  const Mesh mesh = MakeSynthMesh("box");
+  auto render = [&](const Scene& scene) {
+    auto renderer = MakeRenderer("zsweep", RendererOptions::FromScene(scene));
+    const auto integrator = MakeIntegrator(scene.integrator, scene.tf, scene.source);
+    renderer->Prepare(mesh);
+    const FrameInput frame = MakeFrameInput(scene, mesh, *integrator);
+    RenderResult r{Image(frame.view.width, frame.view.height), {}, {}};
+    renderer->Render(frame, r.image, r.stats);
+    r.ledger = renderer->Memory();
+    return r;
+  };
+  const RenderResult one = render(ZScene(96));
+  const RenderResult banded = render(ZScene(96, 1, "extinction_scale: 3\nzsweep_bands: 8\n"));
+  EXPECT_TRUE(SameImage(one.image, banded.image));
+  EXPECT_EQ(one.stats.face_crossings, banded.stats.face_crossings);
+  EXPECT_LT(banded.ledger.Peak("pixel_lists"), one.ledger.Peak("pixel_lists"));
 }
 
 TEST(ZSweep, DatasetWithThreadsMatchesOneThread) {

@@ -27,7 +27,8 @@ nlohmann::json SceneJson(const Scene& s) {
           {"length_unit", ToString(s.length_unit)},
           {"threads", s.threads},
           {"work_split", ToString(s.work_split)},
-          {"tile_size", s.tile_size}};
+          {"tile_size", s.tile_size},
+          {"zsweep_bands", s.zsweep_bands}};
 }
 
 nlohmann::json StatsJson(const FrameStats& st) {

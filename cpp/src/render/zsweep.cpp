@@ -406,6 +406,8 @@ std::unique_ptr<Renderer> MakeZSweepRenderer(const RendererOptions& o, const ZSw
   return std::make_unique<ZSweepRenderer<float>>(o, z);
 }
 
-std::unique_ptr<Renderer> MakeZSweepRenderer(const RendererOptions& o) { return MakeZSweepRenderer(o, {}); }
+std::unique_ptr<Renderer> MakeZSweepRenderer(const RendererOptions& o) {
+  return MakeZSweepRenderer(o, ZSweepOptions{.bands = o.zsweep_bands});
+}
 
 }  // namespace tetcast

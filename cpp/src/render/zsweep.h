@@ -1,5 +1,6 @@
 // ZSweep's factory with the choices the registry does not expose, for tests and measurements.
-// The registry's MakeZSweepRenderer(options) is this with the defaults (the published algorithm).
+// The registry's MakeZSweepRenderer(options) is this with the defaults (the published algorithm),
+// except the band count, which the scene key `zsweep_bands` sets (RendererOptions::zsweep_bands).
 #pragma once
 
 #include <memory>

@@ -156,7 +156,7 @@ void Apply(Scene& s, const YAML::Node& root, const std::string& file, const std:
   CheckKeys(root,
             {"extends", "description", "camera", "image", "background", "transfer_function", "scalar_range",
              "length_unit", "extinction_scale", "integrator", "termination_opacity", "precision", "degenerate",
-             "quantize", "threads", "work_split", "max_steps_per_ray", "visible_face_subset"},
+             "quantize", "threads", "work_split", "zsweep_bands", "max_steps_per_ray", "visible_face_subset"},
             file, "");
   if (root["extends"]) {
     if (depth > 8) throw InputError(file, "extends", "chain is too deep (a cycle?)");
@@ -256,6 +256,10 @@ void Apply(Scene& s, const YAML::Node& root, const std::string& file, const std:
           "work_split.mode");
     if (v["tile_size"]) s.tile_size = As<int>(v["tile_size"], file, "work_split.tile_size");
     if (s.tile_size < 1 || s.tile_size > 4096) throw InputError(file, "work_split.tile_size", "must be in [1, 4096]");
+  }
+  if (root["zsweep_bands"]) {
+    s.zsweep_bands = As<int>(root["zsweep_bands"], file, "zsweep_bands");
+    if (s.zsweep_bands < 0 || s.zsweep_bands > 65536) throw InputError(file, "zsweep_bands", "must be in [0, 65536]");
   }
   if (root["visible_face_subset"]) {
     const YAML::Node v = root["visible_face_subset"];

@@ -56,6 +56,7 @@ struct Scene {
   int threads = 1;
   WorkSplit work_split = WorkSplit::kVisibleFaces;  // work_split.mode
   int tile_size = 32;                               // work_split.tile_size (pixels per side)
+  int zsweep_bands = 0;  // ZSweep only: horizontal bands of the image; 0: 1 on 1 thread, 4 per thread
   long max_steps_per_ray = 0;        // 0: automatic (a bound derived from the mesh size)
   int face_subset = 0;               // visible_face_subset.count (VF family; 0: all faces)
   long subset_max_crossings = 200;   // visible_face_subset.max_crossings
