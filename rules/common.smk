@@ -35,3 +35,13 @@ def all_targets(wildcards):
 def name_pattern(names):
     """A wildcard constraint matching exactly these names (or nothing, if there are none)."""
     return "|".join(map(re.escape, names)) if names else "(?!)"
+
+
+def raw_by_presence(inputs):
+    """The raw dataset files of a job's inputs as inputs by presence, not by time (ancient): a
+    dataset is identified by the checksums the registry pins, and a data directory copied or
+    provisioned anew (new mtimes, same bytes) must not rebuild every mesh and rerun every
+    measurement made from it. Takes a list of files or an input dict with a "raw" list."""
+    if isinstance(inputs, dict):
+        return {**inputs, "raw": ancient(inputs["raw"])} if "raw" in inputs else inputs
+    return ancient(inputs)

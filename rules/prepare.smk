@@ -12,16 +12,10 @@ wildcard_constraints:
     mesh=f"(?:{name_pattern(CTX.registry.names())}|synth-[a-z][a-z0-9_]*)",
 
 
-# The raw files are inputs by presence, not by time (ancient): a dataset is identified by the
-# checksums the registry pins, and a data directory copied or provisioned anew (new mtimes, same
-# bytes) must not rebuild every mesh and rerun every measurement made from it.
-def _raw_by_presence(inputs):
-    return {**inputs, "raw": ancient(inputs["raw"])} if "raw" in inputs else inputs
-
-
+# The raw files are inputs by presence, not by time (raw_by_presence, rules/common.smk).
 rule verify_dataset:
     input:
-        lambda w: ancient(prepare.raw_files(CTX, w)),
+        lambda w: raw_by_presence(prepare.raw_files(CTX, w)),
     output:
         S.result("prepare", "checksums", "{dataset}.json"),
     log:
@@ -32,7 +26,7 @@ rule verify_dataset:
 
 rule mesh_dataset:
     input:
-        unpack(lambda w: _raw_by_presence(prepare.mesh_inputs(CTX, w))),
+        unpack(lambda w: raw_by_presence(prepare.mesh_inputs(CTX, w))),
     output:
         S.result("meshes", "{dataset}.tcm"),
     log:
