@@ -89,7 +89,7 @@ TEST(ZSweep, BandsAndThreadsGiveTheSameImageAsOneThread) {
     EXPECT_EQ(one.stats.DegenerateTotal(), many.stats.DegenerateTotal());
   }
   // Many thin bands on one thread: faces straddle band edges everywhere.
-  const RenderResult thin = RenderZSweep(mesh, ZScene(120), ZSweepOptions{.bands = 37});
+  const RenderResult thin = RenderZSweep(mesh, ZScene(120, 1, "extinction_scale: 3\nzsweep_bands: 37\n"));
   EXPECT_TRUE(SameImage(one.image, thin.image));
 }
 

@@ -46,7 +46,7 @@ struct RendererOptions {
   // subset_max_crossings faces (the thesis's 32-face cache study); 0 traces every face.
   int face_subset = 0;
   long subset_max_crossings = 200;
-  // ZSweep only: horizontal bands the image is swept in (render/zsweep.h); 0: its default.
+  // ZSweep only: horizontal bands the image is swept in; 0: one for one thread, else 4 per thread.
   int zsweep_bands = 0;
   static RendererOptions FromScene(const Scene& s) {
     return {s.precision,  s.degenerate, s.degenerate_epsilon, s.threads,           s.work_split,

@@ -139,7 +139,7 @@ class ZSweepRenderer final : public Renderer {
     const int threads = std::max(1, options_.threads);
     // One band for one thread; with more, several bands per thread so that the dynamic hand-out
     // can balance bands of unequal cost. Each band re-sweeps all vertices, so not too many.
-    const int wanted = zsweep_.bands > 0 ? zsweep_.bands : threads == 1 ? 1 : 4 * threads;
+    const int wanted = options_.zsweep_bands > 0 ? options_.zsweep_bands : threads == 1 ? 1 : 4 * threads;
     const int bands = std::max(1, std::min(H, wanted));
     if (static_cast<int>(workers_.size()) < threads) workers_.resize(threads);
     for (auto& w : workers_) w.peak_list_bytes = w.peak_entries = w.pending_peak = 0;
@@ -406,8 +406,6 @@ std::unique_ptr<Renderer> MakeZSweepRenderer(const RendererOptions& o, const ZSw
   return std::make_unique<ZSweepRenderer<float>>(o, z);
 }
 
-std::unique_ptr<Renderer> MakeZSweepRenderer(const RendererOptions& o) {
-  return MakeZSweepRenderer(o, ZSweepOptions{.bands = o.zsweep_bands});
-}
+std::unique_ptr<Renderer> MakeZSweepRenderer(const RendererOptions& o) { return MakeZSweepRenderer(o, {}); }
 
 }  // namespace tetcast
