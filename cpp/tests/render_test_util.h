@@ -19,16 +19,21 @@ struct RenderResult {
   MemoryLedger ledger;
 };
 
-inline RenderResult RenderMesh(const std::string& algorithm, const Mesh& mesh, const Scene& scene) {
-  auto renderer = MakeRenderer(algorithm, RendererOptions::FromScene(scene));
+// One frame of `renderer` (made by any factory) on the mesh and scene.
+inline RenderResult RenderWith(Renderer& renderer, const Mesh& mesh, const Scene& scene) {
   const auto integrator = MakeIntegrator(scene.integrator, scene.tf, scene.source);
-  renderer->Prepare(mesh);
+  renderer.Prepare(mesh);
   const FrameInput frame = MakeFrameInput(scene, mesh, *integrator);
   RenderResult r{Image(frame.view.width, frame.view.height), {}, {}};
-  renderer->PrepareFrame(frame);
-  renderer->Render(frame, r.image, r.stats);
-  r.ledger = renderer->Memory();
+  renderer.PrepareFrame(frame);
+  renderer.Render(frame, r.image, r.stats);
+  r.ledger = renderer.Memory();
   return r;
+}
+
+// One frame of the registry's renderer `algorithm`, with the scene's renderer options.
+inline RenderResult RenderMesh(const std::string& algorithm, const Mesh& mesh, const Scene& scene) {
+  return RenderWith(*MakeRenderer(algorithm, RendererOptions::FromScene(scene)), mesh, scene);
 }
 
 // The agreement criteria of the rendering-core issue: RMSE below 0.5/255 per channel, at least

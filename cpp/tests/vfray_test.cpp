@@ -43,14 +43,7 @@ Scene ReentryScene(int size, const std::string& extra = "") {
 }
 
 RenderResult RenderVfRay(const Mesh& mesh, const Scene& scene, const VfRayOptions& vf) {
-  auto renderer = MakeVfRayRenderer(RendererOptions::FromScene(scene), vf);
-  const auto integrator = MakeIntegrator(scene.integrator, scene.tf, scene.source);
-  renderer->Prepare(mesh);
-  const FrameInput frame = MakeFrameInput(scene, mesh, *integrator);
-  RenderResult r{Image(frame.view.width, frame.view.height), {}, {}};
-  renderer->Render(frame, r.image, r.stats);
-  r.ledger = renderer->Memory();
-  return r;
+  return testing::RenderWith(*MakeVfRayRenderer(RendererOptions::FromScene(scene), vf), mesh, scene);
 }
 
 // A face by its vertices, whichever cell names it.

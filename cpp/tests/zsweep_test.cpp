@@ -10,7 +10,6 @@
 #include "io/plot3d.h"
 #include "mesh/structured_grid.h"
 #include "mesh/synth.h"
-#include "render/registry.h"
 #include "render/zsweep.h"
 #include "render_test_util.h"
 #include "test_data.h"
@@ -28,14 +27,7 @@ Scene ZScene(int size, int threads = 1, const std::string& extra = "extinction_s
 }
 
 RenderResult RenderZSweep(const Mesh& mesh, const Scene& scene, const ZSweepOptions& z = {}) {
-  auto renderer = MakeZSweepRenderer(RendererOptions::FromScene(scene), z);
-  const auto integrator = MakeIntegrator(scene.integrator, scene.tf, scene.source);
-  renderer->Prepare(mesh);
-  const FrameInput frame = MakeFrameInput(scene, mesh, *integrator);
-  RenderResult r{Image(frame.view.width, frame.view.height), {}, {}};
-  renderer->Render(frame, r.image, r.stats);
-  r.ledger = renderer->Memory();
-  return r;
+  return testing::RenderWith(*MakeZSweepRenderer(RendererOptions::FromScene(scene), z), mesh, scene);
 }
 
 bool SameImage(const Image& a, const Image& b) {
@@ -97,18 +89,8 @@ TEST(ZSweep, BandsAndThreadsGiveTheSameImageAsOneThread) {
 // smaller per-pixel lists (each band keeps only its own pixels' entries).
 TEST(ZSweep, SceneBandsGiveTheSameImageWithSmallerLists) {
   const Mesh mesh = MakeSynthMesh("box");
-  auto render = [&](const Scene& scene) {
-    auto renderer = MakeRenderer("zsweep", RendererOptions::FromScene(scene));
-    const auto integrator = MakeIntegrator(scene.integrator, scene.tf, scene.source);
-    renderer->Prepare(mesh);
-    const FrameInput frame = MakeFrameInput(scene, mesh, *integrator);
-    RenderResult r{Image(frame.view.width, frame.view.height), {}, {}};
-    renderer->Render(frame, r.image, r.stats);
-    r.ledger = renderer->Memory();
-    return r;
-  };
-  const RenderResult one = render(ZScene(96));
-  const RenderResult banded = render(ZScene(96, 1, "extinction_scale: 3\nzsweep_bands: 8\n"));
+  const RenderResult one = testing::RenderMesh("zsweep", mesh, ZScene(96));
+  const RenderResult banded = testing::RenderMesh("zsweep", mesh, ZScene(96, 1, "extinction_scale: 3\nzsweep_bands: 8\n"));
   EXPECT_TRUE(SameImage(one.image, banded.image));
   EXPECT_EQ(one.stats.face_crossings, banded.stats.face_crossings);
   EXPECT_LT(banded.ledger.Peak("pixel_lists"), one.ledger.Peak("pixel_lists"));
