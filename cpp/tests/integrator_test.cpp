@@ -3,11 +3,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <random>
 #include <vector>
 
 #include "integrate/exact_segment.h"
 #include "integrate/integrator.h"
 #include "integrate/psi_integrator.h"
+#include "integrate/segment_chain.h"
 #include "scene/transfer_function.h"
 
 namespace tetcast {
@@ -121,6 +124,77 @@ namespace {
 
 // The accelerated lookup must give exactly what a search over the sorted points gives, including
 // at steps (two points at the same t: the value from the right) and at the ends.
+bool SameBits(const SegmentColor& a, const SegmentColor& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// The chain shortcut is only worth having if it changes nothing: every segment of a walk-like
+// sequence (continuing from the last exit, restarting from the same entry as Teste does, jumping
+// to a new entry, exactly on control points and steps, outside [0, 1], NaN) must be the bits of
+// Integrator::Segment, for each integrator and psi variant.
+TEST(SegmentChain, GivesTheBitsOfTheIntegratorOnEveryKindOfSequence) {
+  const TransferFunction tf = TransferFunction::Preset("peer-vfray", "test");  // steps
+  const TransferFunction ramp = TransferFunction::Preset("rainbow", "test");
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.05, 1.05), len(0, 3);
+  std::vector<double> specials = {0.0, 1.0, 0.25, 0.5, 0.75, -1.0, 2.0};
+  for (const TfPoint& p : tf.Points()) specials.push_back(p.t);
+  struct Case {
+    const char* name;
+    bool nearest, split;
+    const TransferFunction* tf;
+  };
+  for (const Case c : {Case{"thesis", false, false, &tf}, Case{"thesis", false, false, &ramp}, Case{"psi", false, false, &tf},
+                       Case{"psi", true, false, &tf}, Case{"psi", false, true, &tf}, Case{"linear", false, false, &ramp}}) {
+    IntegratorSpec spec;
+    spec.name = c.name;
+    spec.psi_table_size = 64;
+    spec.psi_nearest = c.nearest;
+    spec.psi_split_at_breakpoints = c.split;
+    const auto integ = MakeIntegrator(spec, *c.tf, "test");
+    SegmentChain chain(*integ);
+    double t_in = 0.3, t_entry = t_in;
+    int mismatches = 0, segments = 0;
+    for (int i = 0; i < 4000; ++i) {
+      const int kind = static_cast<int>(rng() % 10);
+      double t_out = kind < 2 ? specials[rng() % specials.size()] : u(rng);
+      if (i == 1234) t_out = std::nan("");
+      const double l = kind == 9 ? 0.0 : len(rng);
+      mismatches += !SameBits(chain.Segment(t_in, t_out, l), integ->Segment(t_in, t_out, l));
+      ++segments;
+      if (kind == 3) t_in = t_entry;                         // restart from the same entry
+      else if (kind == 4) t_in = t_entry = u(rng);           // a new run
+      else t_in = t_out;                                     // continue from the exit
+    }
+    EXPECT_EQ(mismatches, 0) << c.name << (c.nearest ? " nearest" : "") << (c.split ? " split" : "") << " over "
+                             << segments << " segments";
+  }
+}
+
+TEST(SegmentChain, UsesTheEndFormOnlyWhereTheSegmentDependsOnTheEndsAlone) {
+  const TransferFunction tf = TransferFunction::Preset("rainbow", "test");
+  IntegratorSpec spec;
+  spec.psi_table_size = 16;
+  spec.name = "thesis";
+  EXPECT_EQ(MakeIntegrator(spec, tf, "test")->Form(), Integrator::EndForm::kThesis);
+  spec.name = "psi";
+  EXPECT_EQ(MakeIntegrator(spec, tf, "test")->Form(), Integrator::EndForm::kPsi);
+  spec.psi_split_at_breakpoints = true;  // splits inside the segment: needs the interface
+  EXPECT_EQ(MakeIntegrator(spec, tf, "test")->Form(), Integrator::EndForm::kNone);
+  spec.name = "linear";
+  EXPECT_EQ(MakeIntegrator(spec, tf, "test")->Form(), Integrator::EndForm::kNone);
+}
+
+// A NaN scalar (a degenerate face's interpolation) must read as t = 0, not index the lookup grid
+// with INT_MIN as std::clamp let it.
+TEST(TransferFunction, NaNReadsAsZero) {
+  for (const std::string& name : TransferFunction::PresetNames()) {
+    const TransferFunction tf = TransferFunction::Preset(name, "test");
+    const TfSample a = tf.Eval(std::nan("")), b = tf.Eval(0);
+    EXPECT_EQ(a.r, b.r) << name;
+    EXPECT_EQ(a.tau, b.tau) << name;
+    EXPECT_EQ(tf.EvalOnPiece(std::nan(""), 0.5).r, tf.EvalOnPiece(0, 0.5).r) << name;
+  }
+}
+
 TEST(TransferFunction, GridLookupEqualsBinarySearch) {
   for (const std::string& name : TransferFunction::PresetNames()) {
     const TransferFunction tf = TransferFunction::Preset(name, "test");

@@ -39,6 +39,11 @@ class Integrator {
   virtual SegmentColor Segment(double t_front, double t_back, double length) const = 0;
   // Bytes of tables the integrator holds (the Psi table).
   virtual std::size_t Bytes() const { return 0; }
+  // Whether a segment is a function of the transfer function's values at its two ends only, and
+  // of which formula: then a ray's consecutive segments can share the end between them and skip
+  // the virtual call (SegmentChain, integrate/segment_chain.h).
+  enum class EndForm { kNone, kThesis, kPsi };
+  virtual EndForm Form() const { return EndForm::kNone; }
 };
 
 // Throws InputError (naming `context`) for an unknown name or a bad table size.

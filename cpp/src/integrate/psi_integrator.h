@@ -61,6 +61,7 @@ class PsiIntegrator final : public Integrator {
   }
   bool SplitsAtBreakpoints() const { return split_; }
   const TransferFunction& Tf() const { return tf_; }
+  EndForm Form() const override { return split_ ? EndForm::kNone : EndForm::kPsi; }
 
  private:
   const TransferFunction& tf_;

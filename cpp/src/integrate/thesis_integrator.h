@@ -21,6 +21,7 @@ class ThesisIntegrator final : public Integrator {
     return {0.5 * (f.r + b.r) * alpha, 0.5 * (f.g + b.g) * alpha, 0.5 * (f.b + b.b) * alpha, alpha};
   }
   const TransferFunction& Tf() const { return tf_; }
+  EndForm Form() const override { return EndForm::kThesis; }
 
  private:
   const TransferFunction& tf_;

@@ -16,6 +16,7 @@
 #include "mesh/topology.h"
 #include "render/face_params.h"
 #include "render/pixel_entry_lists.h"
+#include "integrate/segment_chain.h"
 #include "render/ray_accumulator.h"
 #include "render/renderer.h"
 #include "render/tets_only.h"
@@ -123,6 +124,7 @@ class BunykRenderer final : public Renderer {
     ++st.rays;
     const Real x = Real(px), y = Real(py);
     RayAccumulator acc;
+    SegmentChain chain(frame.integrator);
     const double term = frame.scene.termination_opacity;
     Real z_done = -std::numeric_limits<Real>::infinity();  // depth the ray has reached
     bool lost = false, first = true;
@@ -186,7 +188,7 @@ class BunykRenderer final : public Renderer {
         }
         ++st.face_crossings;
         if (z_out > z_in)
-          acc.Add(frame.integrator.Segment(t_in, t_out, double(z_out - z_in) * frame.length_scale));
+          acc.Add(chain.Segment(t_in, t_out, double(z_out - z_in) * frame.length_scale));
         z_done = z_out;
         if (acc.Done(term)) {
           ++st.early_terminations;

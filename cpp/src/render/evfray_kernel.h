@@ -42,6 +42,7 @@
 #include "render/face_params.h"
 #include "render/face_raster.h"
 #include "render/frame_stats.h"
+#include "integrate/segment_chain.h"
 #include "render/ray_accumulator.h"
 #include "render/renderer.h"
 #include "render/run_compositor.h"
@@ -327,10 +328,12 @@ TETCAST_EVF_STEP inline int FCBT(const TetRecord& next, uint32_t cur) {
   return (next.con[1] == cur) + 2 * (next.con[2] == cur) + 3 * (next.con[3] == cur);
 }
 
-// RGB: composite the segment from depth z_in to z_in + dz.
+// RGB: composite the segment from depth z_in to z_in + dz (the chain reuses the last exit's
+// transfer-function value as this entry's).
 template <typename Real>
-TETCAST_EVF_STEP inline void RGB(RayAccumulator& acc, const FrameInput& frame, Real t_in, Real t_out, Real dz) {
-  if (dz > 0) acc.Add(frame.integrator.Segment(t_in, t_out, double(dz) * frame.length_scale));
+TETCAST_EVF_STEP inline void RGB(RayAccumulator& acc, SegmentChain& chain, const FrameInput& frame, Real t_in,
+                                 Real t_out, Real dz) {
+  if (dz > 0) acc.Add(chain.Segment(t_in, t_out, double(dz) * frame.length_scale));
 }
 
 // ClnBf: empty computedFaces, resetting only the compFaceTet slots it used.
@@ -653,6 +656,7 @@ class Kernel {
     int32_t prev = kNoCell;
     Real z_in = z0, t_in = t0;
     const double term = frame_->scene.termination_opacity;
+    SegmentChain chain(frame_->integrator);
     for (long step = 0;; ++step) {
       if (step >= limit) {
         if (!kPinned) {
@@ -722,7 +726,7 @@ class Kernel {
       if (!(z_out > z_in)) z_out = z_in, t_out = t_in;
       ++r.crossings;
       ++w.n.face_crossings;
-      RGB(acc, *frame_, t_in, t_out, z_out - z_in);
+      RGB(acc, chain, *frame_, t_in, t_out, z_out - z_in);
       r.z1 = z_out;
       if constexpr (kPinned) continue;  // Teste: back into the entry tet, through the same face
       if (acc.Done(term)) {

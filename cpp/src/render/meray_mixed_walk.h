@@ -37,6 +37,7 @@
 #include "render/meray_walk.h"
 #include "render/mixed_cells.h"
 #include "render/pixel_entry_lists.h"
+#include "integrate/segment_chain.h"
 #include "render/ray_accumulator.h"
 
 namespace tetcast {
@@ -149,6 +150,7 @@ class MeRayMixedRenderer final : public Renderer {
     const Real slack = tol.z * 16;  // "the same depth" (as UseSetContinuation)
     const Mesh& mesh = *mesh_;
     RayAccumulator acc;
+    SegmentChain chain(frame.integrator);
     const double term = frame.scene.termination_opacity;
     Real z_done = -std::numeric_limits<Real>::infinity();
     bool lost = false, first = true;
@@ -195,7 +197,7 @@ class MeRayMixedRenderer final : public Renderer {
             if (kind == ExitKind::kOnEdge) {
               z_at = std::max(z_in, cand[ch].z), t_at = cand[ch].t;
               ++st.face_crossings;
-              if (z_at > z_in) acc.Add(frame.integrator.Segment(t_in, t_at, double(z_at - z_in) * frame.length_scale));
+              if (z_at > z_in) acc.Add(chain.Segment(t_in, t_at, double(z_at - z_in) * frame.length_scale));
               z_done = z_at;
               if (acc.Done(term)) {
                 ++st.early_terminations;
@@ -239,7 +241,7 @@ class MeRayMixedRenderer final : public Renderer {
         }
         z_out = std::max(z_out, z_in);
         ++st.face_crossings;
-        if (z_out > z_in) acc.Add(frame.integrator.Segment(t_in, t_out, double(z_out - z_in) * frame.length_scale));
+        if (z_out > z_in) acc.Add(chain.Segment(t_in, t_out, double(z_out - z_in) * frame.length_scale));
         z_done = z_out;
         if (acc.Done(term)) {
           ++st.early_terminations;

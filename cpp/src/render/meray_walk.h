@@ -57,6 +57,7 @@
 #include "mesh/topology.h"
 #include "render/face_params.h"
 #include "render/pixel_entry_lists.h"
+#include "integrate/segment_chain.h"
 #include "render/ray_accumulator.h"
 #include "render/renderer.h"
 #include "render/screen_vertex.h"
@@ -256,6 +257,7 @@ class MeRayFamilyRenderer final : public Renderer {
     const auto& tets = mesh_->tets;
     const auto& nb = topo_.neighbours;
     RayAccumulator acc;
+    SegmentChain chain(frame.integrator);
     const double term = frame.scene.termination_opacity;
     Real z_done = -std::numeric_limits<Real>::infinity();  // depth the ray has reached
     bool lost = false, first = true;
@@ -304,7 +306,7 @@ class MeRayFamilyRenderer final : public Renderer {
               z_at = cz[0];
               t_at = fp[cand[0]].T(x, y);
               ++st.face_crossings;
-              if (z_at > z_in) acc.Add(frame.integrator.Segment(t_in, t_at, double(z_at - z_in) * frame.length_scale));
+              if (z_at > z_in) acc.Add(chain.Segment(t_in, t_at, double(z_at - z_in) * frame.length_scale));
               z_done = z_at;
               if (acc.Done(term)) {
                 ++st.early_terminations;
@@ -352,7 +354,7 @@ class MeRayFamilyRenderer final : public Renderer {
         }
         const Real t_out = fp[out].T(x, y);
         ++st.face_crossings;
-        if (z_out > z_in) acc.Add(frame.integrator.Segment(t_in, t_out, double(z_out - z_in) * frame.length_scale));
+        if (z_out > z_in) acc.Add(chain.Segment(t_in, t_out, double(z_out - z_in) * frame.length_scale));
         z_done = z_out;
         if (acc.Done(term)) {
           ++st.early_terminations;

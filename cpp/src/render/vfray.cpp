@@ -69,6 +69,7 @@
 #include "render/by_cell_type.h"
 #include "render/face_raster.h"
 #include "render/mixed_renderers.h"
+#include "integrate/segment_chain.h"
 #include "render/ray_accumulator.h"
 #include "render/run_compositor.h"
 #include "render/tile_bins.h"
@@ -367,6 +368,7 @@ class VfRayRenderer final : public Renderer {
     const auto& tets = mesh_->tets;
     const double term = c.frame.scene.termination_opacity;
     RayAccumulator acc;
+    SegmentChain chain(c.frame.integrator);
     int32_t prev = kNoCell;
     bool lost = false;
     for (long steps = 0;; ++steps) {
@@ -391,7 +393,7 @@ class VfRayRenderer final : public Renderer {
         const Real z = std::max(z_in, exit_known ? z_exit : Clamp3(fp.Z(x, y), a.z, b.z, d.z));
         const Real tt = exit_known ? t_exit : Clamp3(fp.T(x, y), a.t, b.t, d.t);
         ++st.face_crossings;
-        if (z > z_in) acc.Add(c.frame.integrator.Segment(t_in, tt, double(z - z_in) * c.frame.length_scale));
+        if (z > z_in) acc.Add(chain.Segment(t_in, tt, double(z - z_in) * c.frame.length_scale));
         z_in = z;
         t_in = tt;
         if (record_) w.crossed.push_back(4 * cell + f);

@@ -30,6 +30,7 @@
 #include "render/face_raster.h"
 #include "render/mixed_cells.h"
 #include "render/mixed_renderers.h"
+#include "integrate/segment_chain.h"
 #include "render/ray_accumulator.h"
 #include "render/run_compositor.h"
 #include "render/tile_bins.h"
@@ -239,6 +240,7 @@ class VfRayMixedRenderer final : public Renderer {
     const Mesh& mesh = *mesh_;
     const double term = c.frame.scene.termination_opacity;
     RayAccumulator acc;
+    SegmentChain chain(c.frame.integrator);
     uint32_t prev = kNoFacet;
     bool lost = false;
     CellFacets<Real> cf;
@@ -246,7 +248,7 @@ class VfRayMixedRenderer final : public Renderer {
     auto integrate_to = [&](Real z, Real t) {
       z = std::max(z, z_in);
       ++st.face_crossings;
-      if (z > z_in) acc.Add(c.frame.integrator.Segment(t_in, t, double(z - z_in) * c.frame.length_scale));
+      if (z > z_in) acc.Add(chain.Segment(t_in, t, double(z - z_in) * c.frame.length_scale));
       z_in = z;
       t_in = t;
       return acc.Done(term);

@@ -64,6 +64,7 @@
 #include "mesh/topology.h"
 #include "render/face_params.h"
 #include "render/face_raster.h"
+#include "integrate/segment_chain.h"
 #include "render/ray_accumulator.h"
 #include "render/renderer.h"
 #include "render/sorted_pixel_lists.h"
@@ -331,6 +332,7 @@ class ZSweepRenderer final : public Renderer {
     using Lists = SortedPixelLists<Real>;
     if (lists.Head(q) == Lists::kNil) return;
     RayAccumulator& acc = acc_[p];
+    SegmentChain chain(frame.integrator);
     uint8_t s = state_[p];
     const double term = frame.scene.termination_opacity;
     for (uint32_t cur; (cur = lists.Head(q)) != Lists::kNil;) {
@@ -350,7 +352,7 @@ class ZSweepRenderer final : public Renderer {
       s = inside ? (s | kInside) : (s & static_cast<uint8_t>(~kInside));
       if (inside && n.z > e.z) {
         ++st.face_crossings;
-        acc.Add(frame.integrator.Segment(double(e.t), double(n.t), double(n.z - e.z) * frame.length_scale));
+        acc.Add(chain.Segment(double(e.t), double(n.t), double(n.z - e.z) * frame.length_scale));
       }
       lists.PopFront(q);
       if (acc.Done(term)) {

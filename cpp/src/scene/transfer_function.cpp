@@ -34,12 +34,12 @@ TransferFunction::TransferFunction(std::vector<TfPoint> points, const std::strin
 }
 
 TfSample TransferFunction::EvalOnPiece(double t, double t_inside) const {
-  const int k = LastAtOrBelow(std::clamp(t_inside, 0.0, 1.0));
+  const int k = LastAtOrBelow(ClampUnit(t_inside));
   if (k < 0) return points_.front().v;
   if (k + 1 >= static_cast<int>(points_.size())) return points_.back().v;
   const TfPoint& a = points_[k];
   const TfPoint& b = points_[k + 1];
-  const double w = (std::clamp(t, 0.0, 1.0) - a.t) / (b.t - a.t);
+  const double w = (ClampUnit(t) - a.t) / (b.t - a.t);
   return {a.v.r + w * (b.v.r - a.v.r), a.v.g + w * (b.v.g - a.v.g), a.v.b + w * (b.v.b - a.v.b),
           a.v.tau + w * (b.v.tau - a.v.tau)};
 }

@@ -26,10 +26,10 @@ class TransferFunction {
   // tau >= 0; throws InputError naming `context` otherwise.
   TransferFunction(std::vector<TfPoint> points, const std::string& context);
 
-  // Value at t (clamped to [0, 1]). At a step, the value from the right (the later point).
-  // Inline: it is on every renderer's hottest path (twice per segment).
+  // Value at t (clamped to [0, 1]; a NaN reads as 0). At a step, the value from the right (the
+  // later point). Inline: it is on every renderer's hottest path (once or twice per segment).
   TfSample Eval(double t) const {
-    t = std::clamp(t, 0.0, 1.0);
+    t = ClampUnit(t);
     const int k = LastAtOrBelow(t);  // the interval is [k, k + 1]; at a step, the later point
     if (k < 0) return points_.front().v;
     if (k + 1 >= static_cast<int>(points_.size())) return points_.back().v;
@@ -47,6 +47,8 @@ class TransferFunction {
   const std::vector<double>& Breakpoints() const { return breakpoints_; }
   const std::vector<TfPoint>& Points() const { return points_; }
   double MaxTau() const { return max_tau_; }
+  // t clamped to [0, 1], a NaN to 0 (std::clamp keeps a NaN, which would then index the grid).
+  static double ClampUnit(double t) { return std::min(1.0, std::max(0.0, t)); }
 
   // Built-in functions by name: "rainbow" (default), "peer-vfray" (four flat bands, tau 0.2),
   // "constant" (white, tau 1), "grey-ramp" (grey and tau rising with t).
