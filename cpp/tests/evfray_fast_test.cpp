@@ -10,6 +10,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "integrate/psi_integrator.h"
 #include "mesh/synth.h"
 #include "mesh/topology.h"
 #include "render/evfray_fast_model.h"
@@ -118,6 +119,33 @@ TEST(EvfRayFastSegment, SamplerMatchesTheTransferFunction) {
     // Exactly on every control point (the steps take the later value).
     for (const TfPoint& p : tf.Points()) EXPECT_NEAR(tf.Eval(p.t).r, s.At(p.t).r, 1e-12) << preset;
   }
+}
+
+// Near the top of the double range the one-division gammas' product overflows and an opaque
+// end's gamma is NaN, which std::clamp kept and the psi table was then indexed with (a crash).
+// The general integrator is the yardstick.
+TEST(EvfRayFastSegment, PsiGammasSurviveOverflow) {
+  const TransferFunction tf = TransferFunction::Preset("rainbow", "test");
+  IntegratorSpec spec;
+  spec.name = "psi";
+  spec.psi_table_size = 64;
+  const auto integ = MakeIntegrator(spec, tf, "test");
+  const auto& psi = static_cast<const PsiIntegrator&>(*integ);
+  const evffast::PsiSegment seg{evffast::TfSampler(tf), &SharedPsiTable(64), false};
+  const TfSample f{0.9, 0.2, 0.1, 0.5}, b{0.1, 0.3, 0.8, 1.5e308};
+  for (const double len : {1.0, 1e10, 1e300}) {
+    const SegmentColor want = psi.Combine(f, b, len), got = seg.Segment(f, b, len);
+    EXPECT_NEAR(got.r, want.r, 1e-12) << len;
+    EXPECT_NEAR(got.g, want.g, 1e-12) << len;
+    EXPECT_NEAR(got.b, want.b, 1e-12) << len;
+    EXPECT_EQ(got.a, 1.0) << len;
+    EXPECT_TRUE(std::isfinite(got.r) && std::isfinite(want.r)) << len;
+  }
+  // Both ends infinitely thick: the table's corner, no NaN.
+  const TfSample g{0.9, 0.2, 0.1, 1e308};
+  const SegmentColor w = psi.Combine(g, g, 1e10), x = seg.Segment(g, g, 1e10);
+  EXPECT_NEAR(x.r, w.r, 1e-12);
+  EXPECT_TRUE(std::isfinite(w.r));
 }
 
 TEST(EvfRayFastSegment, InlineExpIsAccurate) {

@@ -14,9 +14,12 @@ namespace tetcast {
 class PsiTable {
  public:
   explicit PsiTable(int size);
-  // Psi at (gamma_front, gamma_back), both in [0, 1].
+  // Psi at (gamma_front, gamma_back), both in [0, 1]. A NaN gamma reads as 1: it comes from
+  // d / (1 + d) with d infinite, an infinitely thick end (and std::clamp would keep it, to index
+  // the table with INT_MIN).
+  static double ClampGamma(double g) { return std::max(0.0, std::min(1.0, g)); }
   double Bilinear(double gf, double gb) const {
-    const double x = std::clamp(gf, 0.0, 1.0) * (n_ - 1), y = std::clamp(gb, 0.0, 1.0) * (n_ - 1);
+    const double x = ClampGamma(gf) * (n_ - 1), y = ClampGamma(gb) * (n_ - 1);
     const int i = std::min(static_cast<int>(x), n_ - 2), j = std::min(static_cast<int>(y), n_ - 2);
     const double u = x - i, v = y - j;
     const float* r0 = &table_[static_cast<std::size_t>(i) * n_ + j];
@@ -25,8 +28,8 @@ class PsiTable {
   }
   double Nearest(double gf, double gb) const {
     // Round to nearest; the arguments are >= 0, so adding 0.5 and truncating does it.
-    const int i = static_cast<int>(std::clamp(gf, 0.0, 1.0) * (n_ - 1) + 0.5);
-    const int j = static_cast<int>(std::clamp(gb, 0.0, 1.0) * (n_ - 1) + 0.5);
+    const int i = static_cast<int>(ClampGamma(gf) * (n_ - 1) + 0.5);
+    const int j = static_cast<int>(ClampGamma(gb) * (n_ - 1) + 0.5);
     return table_[static_cast<std::size_t>(i) * n_ + j];
   }
   int size() const { return n_; }

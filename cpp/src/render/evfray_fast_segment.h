@@ -131,7 +131,9 @@ struct PsiSegment {
     const double zeta = ExpMinus(0.5 * (df + db));
     const double alpha = 1 - zeta;
     if (!(alpha > 0)) return {};
-    // gamma = d / (1 + d) of both ends with one division.
+    // gamma = d / (1 + d) of both ends with one division. Past 1e308 the product overflows: a
+    // thin end's gamma then comes out 0 instead of d / (1 + d), which the table cannot tell apart
+    // (the other end is opaque), and an opaque end's is NaN, which the table reads as 1.
     const double pf = 1 + df, pb = 1 + db, inv = 1 / (pf * pb);
     const double gf = df * pb * inv, gb = db * pf * inv;
     const double psi = nearest ? table->Nearest(gf, gb) : table->Bilinear(gf, gb);

@@ -45,6 +45,13 @@ const std::vector<StabilityCase>& StabilityCases() {
        std::string(kOblique) + "transfer_function: {points: [[0, 1, 1, 1, 1e-12], [1, 0, 0, 1, 1e-12]]}\n", true},
       {"extinction-huge", "extinction 1e6: saturates within one cell", "synth:box",
        std::string(kOblique) + "transfer_function: {points: [[0, 1, 1, 1, 1e6], [1, 0, 0, 1, 1e6]]}\n", true},
+      // tau * length overflows to infinity in every cell (1e6 per unit times a scale of 1e300):
+      // partial pre-integration's gamma = d / (1 + d) is then inf / inf, and evfray-fast's one
+      // division for both gammas overflows even sooner; each must still read the table's thick end.
+      {"extinction-overflow", "optical depth beyond the double range, psi integrator", "synth:box",
+       "camera: {azimuth: 25, elevation: 35}\nimage: {width: 96, height: 96}\nextinction_scale: 1e300\n"
+       "integrator: psi\ntransfer_function: {points: [[0, 1, 1, 1, 1e6], [1, 0, 0, 1, 1e6]]}\n",
+       true},
       {"constant-field", "constant scalar", "synth:cube", kOblique, true},
       {"outside-view", "mesh entirely outside the image", "synth:box",
        "camera: {azimuth: 25, elevation: 35, center: [50, 50, 50], zoom: 20}\nimage: {width: 64, height: 64}\n",
