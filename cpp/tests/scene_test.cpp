@@ -38,6 +38,10 @@ TEST(Scene, UnknownKeyIsAnErrorNamingFileAndKey) {
   }
   EXPECT_THROW(SceneFromYaml("integrator: simpson\n", "x.yaml"), InputError);
   EXPECT_THROW(SceneFromYaml("termination_opacity: 1.5\n", "x.yaml"), InputError);
+  EXPECT_THROW(SceneFromYaml("extinction_scale: .inf\n", "x.yaml"), InputError);
+  EXPECT_THROW(SceneFromYaml("extinction_scale: -1\n", "x.yaml"), InputError);
+  EXPECT_THROW(SceneFromYaml("extinction_scale: .nan\n", "x.yaml"), InputError);
+  EXPECT_NO_THROW(SceneFromYaml("extinction_scale: 1e300\n", "x.yaml"));
   EXPECT_THROW(SceneFromYaml("precision: half\n", "x.yaml"), InputError);
   EXPECT_THROW(SceneFromYaml("camera: {projection: perspective}\n", "x.yaml"), InputError);
   EXPECT_THROW(SceneFromYaml("transfer_function: {points: [[0.5, 2, 0, 0, 1]]}\n", "x.yaml"), InputError);

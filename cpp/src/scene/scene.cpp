@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <set>
 
@@ -204,7 +205,9 @@ void Apply(Scene& s, const YAML::Node& root, const std::string& file, const std:
                                        file, "length_unit");
   if (root["extinction_scale"]) {
     s.extinction_scale = As<double>(root["extinction_scale"], file, "extinction_scale");
-    if (!(s.extinction_scale >= 0)) throw InputError(file, "extinction_scale", "must be >= 0");
+    // Infinite would make a cell of zero extinction NaN (0 * inf) instead of clear.
+    if (!(s.extinction_scale >= 0) || !std::isfinite(s.extinction_scale))
+      throw InputError(file, "extinction_scale", "must be finite and >= 0");
   }
   if (root["integrator"]) ApplyIntegrator(s, root["integrator"], file);
   if (root["termination_opacity"]) {
