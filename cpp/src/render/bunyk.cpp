@@ -13,10 +13,10 @@
 #include <algorithm>
 #include <cstring>
 
+#include "integrate/segment_chain.h"
 #include "mesh/topology.h"
 #include "render/face_params.h"
 #include "render/pixel_entry_lists.h"
-#include "integrate/segment_chain.h"
 #include "render/ray_accumulator.h"
 #include "render/renderer.h"
 #include "render/tets_only.h"

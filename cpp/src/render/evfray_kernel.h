@@ -37,12 +37,12 @@
 
 #include "core/error.h"
 #include "core/parallel.h"
+#include "integrate/segment_chain.h"
 #include "mesh/topology.h"
 #include "mesh/validate.h"
 #include "render/face_params.h"
 #include "render/face_raster.h"
 #include "render/frame_stats.h"
-#include "integrate/segment_chain.h"
 #include "render/ray_accumulator.h"
 #include "render/renderer.h"
 #include "render/run_compositor.h"

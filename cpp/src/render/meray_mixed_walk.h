@@ -34,10 +34,10 @@
 #include <string>
 #include <vector>
 
+#include "integrate/segment_chain.h"
 #include "render/meray_walk.h"
 #include "render/mixed_cells.h"
 #include "render/pixel_entry_lists.h"
-#include "integrate/segment_chain.h"
 #include "render/ray_accumulator.h"
 
 namespace tetcast {

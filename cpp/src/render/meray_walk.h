@@ -54,10 +54,10 @@
 #include <vector>
 
 #include "core/error.h"
+#include "integrate/segment_chain.h"
 #include "mesh/topology.h"
 #include "render/face_params.h"
 #include "render/pixel_entry_lists.h"
-#include "integrate/segment_chain.h"
 #include "render/ray_accumulator.h"
 #include "render/renderer.h"
 #include "render/screen_vertex.h"

@@ -64,12 +64,12 @@
 
 #include "core/error.h"
 #include "core/parallel.h"
+#include "integrate/segment_chain.h"
 #include "mesh/topology.h"
 #include "render/face_params.h"
 #include "render/by_cell_type.h"
 #include "render/face_raster.h"
 #include "render/mixed_renderers.h"
-#include "integrate/segment_chain.h"
 #include "render/ray_accumulator.h"
 #include "render/run_compositor.h"
 #include "render/tile_bins.h"

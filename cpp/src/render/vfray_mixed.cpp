@@ -27,10 +27,10 @@
 #include <vector>
 
 #include "core/parallel.h"
+#include "integrate/segment_chain.h"
 #include "render/face_raster.h"
 #include "render/mixed_cells.h"
 #include "render/mixed_renderers.h"
-#include "integrate/segment_chain.h"
 #include "render/ray_accumulator.h"
 #include "render/run_compositor.h"
 #include "render/tile_bins.h"

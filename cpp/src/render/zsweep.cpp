@@ -60,11 +60,11 @@
 #include <limits>
 
 #include "core/parallel.h"
+#include "integrate/segment_chain.h"
 #include "mesh/hex.h"
 #include "mesh/topology.h"
 #include "render/face_params.h"
 #include "render/face_raster.h"
-#include "integrate/segment_chain.h"
 #include "render/ray_accumulator.h"
 #include "render/renderer.h"
 #include "render/sorted_pixel_lists.h"
