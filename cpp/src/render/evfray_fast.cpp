@@ -102,13 +102,16 @@ class EvfRayFastRenderer final : public Renderer {
     SelectVisible();
     workers_.assign(static_cast<std::size_t>(threads), {});
     out_.Reset(width_, height_, SharingOf(threads, options_.work_split == WorkSplit::kImageTiles));
-    const auto* thesis = dynamic_cast<const ThesisIntegrator*>(&frame.integrator);
-    const auto* psi = dynamic_cast<const PsiIntegrator*>(&frame.integrator);
-    if (variant_.devirtualised && thesis) {
-      TraceAll(threads, image, ThesisSegment{TfSampler(thesis->Tf())});
-    } else if (variant_.devirtualised && psi && !psi->SplitsAtBreakpoints()) {
+    // The integrators whose segment depends on its two ends alone (Integrator::Form, as for
+    // SegmentChain) get the inline maths; any other goes through the interface.
+    const Integrator::EndForm form = variant_.devirtualised ? frame.integrator.Form() : Integrator::EndForm::kNone;
+    if (form == Integrator::EndForm::kThesis) {
+      TraceAll(threads, image, ThesisSegment{TfSampler(static_cast<const ThesisIntegrator&>(frame.integrator).Tf())});
+    } else if (form == Integrator::EndForm::kPsi) {
       const IntegratorSpec& spec = frame.scene.integrator;
-      TraceAll(threads, image, PsiSegment{TfSampler(psi->Tf()), &SharedPsiTable(spec.psi_table_size), spec.psi_nearest});
+      TraceAll(threads, image,
+               PsiSegment{TfSampler(static_cast<const PsiIntegrator&>(frame.integrator).Tf()),
+                          &SharedPsiTable(spec.psi_table_size), spec.psi_nearest});
     } else {
       TraceAll(threads, image, VirtualSegment{&frame.integrator});
     }

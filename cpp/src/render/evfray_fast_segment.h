@@ -49,7 +49,7 @@ class TfSampler {
     }
   }
   [[gnu::always_inline]] TfSample At(double t) const {
-    t = std::min(1.0, std::max(0.0, t));  // minsd/maxsd; a NaN becomes 0
+    t = TransferFunction::ClampUnit(t);  // minsd/maxsd; a NaN becomes 0
     const Piece* q = &pieces_[grid_[static_cast<int>(t * kGrid)]];
     while (q->t_next <= t) ++q;
     const double u = t - q->t0;
