@@ -312,9 +312,12 @@ class ZSweepRenderer final : public Renderer {
   void Composite(const FrameInput& frame, Real z, std::size_t base, Worker& w, FrameStats& st) {
     w.pending_peak = std::max(w.pending_peak, w.pending.size());
     std::size_t kept = 0;
+    // One chain for the whole pass: its cached end is keyed by the scalar, so it is right across
+    // pixels too, and the integrator's form is looked up once rather than per pixel.
+    SegmentChain chain(frame.integrator);
     for (const uint32_t q : w.pending) {
       const std::size_t p = base + q;
-      ConsumeUpTo(frame, q, p, z, w.lists, st);
+      ConsumeUpTo(frame, chain, q, p, z, w.lists, st);
       const uint32_t h = w.lists.Head(q);
       if (!(state_[p] & kDone) && h != SortedPixelLists<Real>::kNil &&
           w.lists.At(h).Next() != SortedPixelLists<Real>::kNil)
@@ -327,12 +330,11 @@ class ZSweepRenderer final : public Renderer {
 
   // Consumes the entries of list q (pixel p) pairwise while the second entry is at depth <= z:
   // each consumed pair that lies inside the mesh is a cell segment, integrated and composited.
-  void ConsumeUpTo(const FrameInput& frame, std::size_t q, std::size_t p, Real z, SortedPixelLists<Real>& lists,
-                   FrameStats& st) {
+  void ConsumeUpTo(const FrameInput& frame, SegmentChain& chain, std::size_t q, std::size_t p, Real z,
+                   SortedPixelLists<Real>& lists, FrameStats& st) {
     using Lists = SortedPixelLists<Real>;
     if (lists.Head(q) == Lists::kNil) return;
     RayAccumulator& acc = acc_[p];
-    SegmentChain chain(frame.integrator);
     uint8_t s = state_[p];
     const double term = frame.scene.termination_opacity;
     for (uint32_t cur; (cur = lists.Head(q)) != Lists::kNil;) {
