@@ -195,8 +195,9 @@ TEST(EvfRayFast, ThreadsGiveTheImageOfOneThreadBitForBit) {
 }
 
 TEST(EvfRayFast, WalksTheSameCellsAsEvfRay) {
-  // Both decide exits by the same canonical edge functions; EVF-Ray perturbs within a tolerance
-  // of a line where evfray-fast takes the computed side, so a few near-degenerate rays may differ.
+  // Both decide exits by exact edge functions (EVF-Ray's from the lower vertex id, evfray-fast's
+  // relative to the pixel, so their last bits differ); EVF-Ray perturbs within a tolerance of a
+  // line where evfray-fast takes the computed side, so a few near-degenerate rays may differ.
   const Mesh mesh = MakeSynthMesh("delaunay");
   const Scene scene = ReentryScene(1);
   const RenderResult fast = RenderMesh("evfray-fast", mesh, scene), evf = RenderMesh("evfray", mesh, scene);
@@ -217,6 +218,31 @@ TEST(EvfRayFast, AblationVariantsRenderTheSameImage) {
     // Different numbering or integration path: equal within rounding, not bit for bit.
     const ImageError e = CompareImages(r.image, base.image, scene.background);
     EXPECT_LT(e.max_error * 255, 0.01) << variant;
+  }
+}
+
+// The walk's watertightness where it is hardest: an axis-aligned grid seen along an axis, with
+// pixel centres on the grid lines, so that rays pass exactly through vertices and along faces
+// (exact zeros broken by the perturbation) and every vertical edge projects to a point (zero-length
+// dividing lines). An edge function that were not exactly antisymmetric would let a ray slip
+// between two tets or turn back: lost rays, or a wrong image.
+TEST(EvfRayFast, AlignedGridTiesAndPointEdgesLoseNoRays) {
+  const Mesh mesh = MakeSynthMesh("aligned");
+  for (const std::string precision : {"float", "double"}) {
+    const Scene scene = SceneFromYaml(
+        "camera: {direction: [0, 0, -1], up: [0, 1, 0], framing: peer}\nimage: {width: 121, height: 121}\n"
+        "max_steps_per_ray: 5000\nprecision: " + precision + "\n",
+        "aligned-scene");
+    const RenderResult ref = RenderMesh("reference", mesh, scene);
+    const RenderResult got = RenderMesh("evfray-fast", mesh, scene);
+    SCOPED_TRACE(precision);
+    EXPECT_GT(got.stats.rays, 10000u);
+    EXPECT_GT(got.stats.degenerate.count("perturbed") ? got.stats.degenerate.at("perturbed") : 0u, 1000u);
+    EXPECT_GT(got.stats.counters.count("view_parallel_edges") ? got.stats.counters.at("view_parallel_edges") : 0u, 1000u);
+    EXPECT_EQ(got.stats.degenerate.count("step_bound"), 0u);
+    EXPECT_EQ(got.stats.rays_lost, 0u);
+    EXPECT_EQ(got.stats.rays, ref.stats.rays);
+    ExpectAgreement(got, ref, scene, "aligned grid");
   }
 }
 

@@ -10,11 +10,12 @@
 //     tet's fourth vertex to the entry face's vertices (a decision tree over the three sectors
 //     the lines through that vertex cut the entry face into); the fourth vertex is the XOR of the
 //     tet's vertex ids with the entry face's (evfray_fast_model.h);
-//   - every edge function is evaluated with its vertices in canonical (id) order and an exact
-//     zero is broken by the rasterizer's symbolic perturbation of the pixel (+e, +e^2) (face_raster.h),
-//     so all tets around an edge see the same side: the walk is watertight and needs no
-//     tolerance; a dividing line of zero length (the fourth vertex straight behind a face vertex)
-//     has its limit case (the ray leaves by the face that replaces that vertex);
+//   - every edge function is the cross product of its two vertices taken relative to the pixel,
+//     which is exactly antisymmetric, and an exact zero is broken by the rasterizer's symbolic
+//     perturbation of the pixel (+e, +e^2) (face_raster.h), so all tets around an edge see the
+//     same side: the walk is watertight and needs no tolerance; a dividing line of zero length
+//     (the fourth vertex straight behind a face vertex) has its limit case (the ray leaves by the
+//     face that replaces that vertex);
 //   - the transfer-function sample of a segment's exit is the next segment's entry sample, and
 //     the thesis and psi integrators are called without a virtual call;
 //   - vertices and tets renumbered along a Morton curve, 20 bytes of connectivity per tet.
@@ -186,26 +187,36 @@ class EvfRayFastRenderer final : public Renderer {
     });
   }
 
-  // The oriented edge function E(u -> m) at the pixel, evaluated as the canonical edge
-  // (lower id first) and negated when u is the higher id, so every tet sees the same value. An
-  // exact zero is broken by the pixel's perturbation (+e, +e^2): the sign of -dy, else of dx; a
-  // zero-length edge stays 0 (counted apart: on post, edges parallel to the view are common).
-  [[gnu::always_inline]] Real Edge(uint32_t u, const ScreenVertex<Real>& U, uint32_t m, const ScreenVertex<Real>& M,
-                                   Real px, Real py, Counters& n) const {
-    const bool u_low = u < m;
-    const ScreenVertex<Real>& lo = u_low ? U : M;
-    const ScreenVertex<Real>& hi = u_low ? M : U;
-    const Real dx = hi.x - lo.x, dy = hi.y - lo.y;
-    // Fused on FMA builds: the same canonical expression in every tet, so still watertight.
-    Real e = MulAdd(dx, py - lo.y, -(dy * (px - lo.x)));
-    if (e == 0) [[unlikely]] e = Tie(dx, dy, n);
-    return u_low ? e : -e;
-  }
-  [[gnu::noinline]] static Real Tie(Real dx, Real dy, Counters& n) {
-    constexpr Real tiny = std::numeric_limits<Real>::min();
-    const Real e = dy != 0 ? (dy > 0 ? -tiny : tiny) : (dx != 0 ? (dx > 0 ? tiny : -tiny) : Real(0));
-    ++(e != 0 ? n.ties : n.zero_length);
+  // The oriented edge function E(u -> m) at the pixel, from u and m relative to the pixel
+  // (AtPixel): u.x m.y - u.y m.x. Two products and a difference, not fused, so that E(m -> u) is
+  // exactly -E(u -> m) and every tet around an edge sees the same value up to its sign: the walk
+  // is watertight with no ordering of the ends (the build turns off the compiler's own
+  // contraction, cmake/isa_level.cmake). Until 2026-12-13 the edge was evaluated from its lower
+  // id; choosing that end was a branch no predictor could learn, and the new form has 10 to 15%
+  // fewer instructions (docs/performance.md). An exact zero leaves the straight path (Zero).
+  [[gnu::always_inline]] static Real Edge(const ScreenVertex<Real>& U, const ScreenVertex<Real>& M, Counters& n) {
+    const Real e = U.x * M.y - U.y * M.x;
+    if (e == 0) [[unlikely]] return Zero(U, M, n);
     return e;
+  }
+  // E = 0 exactly: a zero-length edge (u straight in front of or behind m: a fifth of the edges
+  // on blunt, whose edges often run along the view) stays 0, counted apart; otherwise the pixel
+  // lies on the edge's line and the perturbation (+e, +e^2) decides: the sign of -dy, else of dx.
+  [[gnu::noinline]] static Real Zero(const ScreenVertex<Real>& U, const ScreenVertex<Real>& M, Counters& n) {
+    const Real dx = M.x - U.x, dy = M.y - U.y;
+    if (dx == 0 && dy == 0) {
+      ++n.zero_length;
+      return 0;
+    }
+    constexpr Real tiny = std::numeric_limits<Real>::min();
+    ++n.ties;
+    return dy != 0 ? (dy > 0 ? -tiny : tiny) : (dx > 0 ? tiny : -tiny);
+  }
+  // A vertex with its position relative to the pixel (px, py).
+  [[gnu::always_inline]] static ScreenVertex<Real> AtPixel(ScreenVertex<Real> v, Real px, Real py) {
+    v.x -= px;
+    v.y -= py;
+    return v;
   }
 
   // VF for one visible face: rasterize it within `rect` and walk the ray of every covered pixel.
@@ -221,8 +232,9 @@ class EvfRayFastRenderer final : public Renderer {
       // The pixel's barycentric weights in the entry face: each vertex's is the edge function of
       // the opposite edge.
       const auto &A = verts_[a], &B = verts_[b], &C = verts_[c];
-      Real wa = std::max(Real(0), Edge(b, B, c, C, px, py, n)), wb = std::max(Real(0), Edge(c, C, a, A, px, py, n));
-      Real wc = std::max(Real(0), Edge(a, A, b, B, px, py, n));
+      const ScreenVertex<Real> Ap = AtPixel(A, px, py), Bp = AtPixel(B, px, py), Cp = AtPixel(C, px, py);
+      Real wa = std::max(Real(0), Edge(Bp, Cp, n)), wb = std::max(Real(0), Edge(Cp, Ap, n));
+      Real wc = std::max(Real(0), Edge(Ap, Bp, n));
       const Real sum = wa + wb + wc;
       Real z, t;
       if (sum > 0) {
@@ -262,7 +274,7 @@ class EvfRayFastRenderer final : public Renderer {
     typename Policy::Sample s_in = policy.At(t_in);
     const CompactTet* tets = model_.tets.data();
     const ScreenVertex<Real>* verts = verts_.data();
-    ScreenVertex<Real> A = verts[a], B = verts[b], C = verts[c];
+    ScreenVertex<Real> A = AtPixel(verts[a], px, py), B = AtPixel(verts[b], px, py), C = AtPixel(verts[c], px, py);
     long steps = 0;
     for (;;) {
       if (steps >= limit) [[unlikely]] {
@@ -272,16 +284,16 @@ class EvfRayFastRenderer final : public Renderer {
       }
       const CompactTet& k = tets[cur];
       const uint32_t d = k.xr ^ a ^ b ^ c;
-      const ScreenVertex<Real> P = verts[d];
+      const ScreenVertex<Real> P = AtPixel(verts[d], px, py);
       uint32_t drop;
-      const Real sa = Edge(d, P, a, A, px, py, n);
+      const Real sa = Edge(P, A, n);
       if (sa > 0) {
-        const Real sb = Edge(d, P, b, B, px, py, n);
+        const Real sb = Edge(P, B, n);
         if (sb < 0) {  // leaves by (a, b, d)
           drop = c, c = d, C = P;
           wa = -sb, wb = sa;
         } else if (sb > 0) {
-          const Real sc = Edge(d, P, c, C, px, py, n);
+          const Real sc = Edge(P, C, n);
           if (sc != 0) {  // leaves by (d, b, c)
             drop = a, a = d, A = P;
             wb = std::max(Real(0), -sc), wc = sb;
@@ -292,12 +304,12 @@ class EvfRayFastRenderer final : public Renderer {
           drop = b, b = d, B = P;
         }
       } else if (sa < 0) {
-        const Real sc = Edge(d, P, c, C, px, py, n);
+        const Real sc = Edge(P, C, n);
         if (sc > 0) {  // leaves by (a, d, c)
           drop = b, b = d, B = P;
           wa = sc, wc = -sa;
         } else if (sc < 0) {
-          const Real sb = Edge(d, P, b, B, px, py, n);
+          const Real sb = Edge(P, B, n);
           if (sb != 0) {  // leaves by (d, b, c)
             drop = a, a = d, A = P;
             wb = -sc, wc = std::max(Real(0), sb);
