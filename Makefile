@@ -27,7 +27,9 @@ BUILD_PERFINJECT := build-perfinject
 BUILD_CACHESTUDY := build-cachestudy
 CMAKE_COMMON := -S cpp -G Ninja -DTETCAST_DATA_DIR=$(DATA_DIR)
 # ASan+UBSan at -O1: fast enough to run every unit test, still precise stack traces.
-CMAKE_ASAN := -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g" -DTETCAST_SANITIZE=ON -DTETCAST_APPS=OFF
+# -g1 (line tables only): the sanitizers' reports still name file and line, and the build, the
+# longest in `make test`, takes a third less time than with full debug information.
+CMAKE_ASAN := -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" -DTETCAST_SANITIZE=ON -DTETCAST_APPS=OFF
 SANITIZER_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
 # Every workflow config (configs/*.yaml except the dataset registry) is dry-run by `make test`.
@@ -110,10 +112,12 @@ build-cachestudy: bootstrap
 	ninja -C $(BUILD_CACHESTUDY) -j $(JOBS) tetcast
 
 # The perf gate's self-test build: TETCAST_INJECT_SLOWDOWN=N adds work per composited segment.
+# -O1: the self-test compares this binary only with itself (its own baseline), so it needs no
+# optimisation, and it compiles in two thirds of the time.
 build-perfinject: bootstrap
 	$(call say,build-perfinject: the tetcast CLI with an injectable slowdown into $(BUILD_PERFINJECT)/)
 	cmake $(CMAKE_COMMON) -B $(BUILD_PERFINJECT) -DCMAKE_BUILD_TYPE=Release -DTETCAST_PERF_INJECTION=ON \
-	  -DTETCAST_TESTS=OFF
+	  -DTETCAST_TESTS=OFF "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG"
 	ninja -C $(BUILD_PERFINJECT) -j $(JOBS) tetcast
 
 # The CI performance gate (analysis/perf_gate.py): Callgrind instruction counts of every renderer

@@ -25,10 +25,11 @@ endif()
 if(TETCAST_CACHE_STUDY)
   # One Callgrind entry per step of the thesis's decomposition (TFIZ, BBox, PVF, CVFC, CPxInF, CZS,
   # RGB, CmpNxFc, RdFc, FCBT, CmpFc, ClnBf, CmT); -O2 as the thesis compiled its measured code,
-  # with debug information for the per-function attribution. The optimised build is unchanged.
+  # with line tables for the per-function attribution (-g1: debug information never changes the
+  # code, and full -g only made the build slower). The optimised build is unchanged.
   add_compile_definitions("TETCAST_EVF_STEP=[[gnu::noinline]]" "TETCAST_RASTER_STEP=[[gnu::noinline]]"
                           "TETCAST_EVF_CORE=[[gnu::noinline]]")
-  set(CMAKE_CXX_FLAGS_RELEASE "-O2 -g -DNDEBUG" CACHE STRING "" FORCE)
+  set(CMAKE_CXX_FLAGS_RELEASE "-O2 -g1 -DNDEBUG" CACHE STRING "" FORCE)
 endif()
 if(TETCAST_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

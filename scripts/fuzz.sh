@@ -21,7 +21,9 @@ max_len="${FUZZ_MAX_LEN:-8192}"
 rss_mb="${FUZZ_RSS_MB:-2048}"
 
 echo "fuzz: configuring $build (clang, -DTETCAST_FUZZ=ON)"
+# -g1 (line tables): enough for the sanitizers' stack traces, and a shorter build than -g.
 CC=clang CXX=clang++ cmake -S "$root/cpp" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" \
   -DTETCAST_FUZZ=ON -DTETCAST_TESTS=OFF -DTETCAST_APPS=OFF >"$build.configure.log" 2>&1 ||
   { cat "$build.configure.log"; exit 1; }
 mv "$build.configure.log" "$build/configure.log"

@@ -1,5 +1,5 @@
 """Stage "valgrind" (rules/valgrind.smk): the cache study of thesis chapter 8. Callgrind with cache
-simulation runs the cache-study build (EVF-Ray's steps as separate functions, -O2 -g) once per
+simulation runs the cache-study build (EVF-Ray's steps as separate functions, -O2 -g1) once per
 (algorithm, size, subset, cache geometry).
 
 One run gives both references of the thesis's tables: collection is switched on by entering
