@@ -23,7 +23,6 @@ SNAKEMAKE := $(VENV)/bin/snakemake
 
 BUILD := build
 BUILD_ASAN := build-asan
-BUILD_PERFINJECT := build-perfinject
 BUILD_CACHESTUDY := build-cachestudy
 CMAKE_COMMON := -S cpp -G Ninja -DTETCAST_DATA_DIR=$(DATA_DIR)
 # ASan+UBSan at -O1: fast enough to run every unit test, still precise stack traces.
@@ -101,7 +100,7 @@ test-asan:
 
 test-python:
 	$(call say,test-python: pytest tests/python)
-	TETCAST_PERFINJECT_BIN=$(abspath $(BUILD_PERFINJECT))/bin/tetcast TETCAST_REQUIRE_PERF_SELFTEST=1 \
+	TETCAST_PERFINJECT_BIN=$(abspath $(BUILD))/bin/tetcast-perfinject TETCAST_REQUIRE_PERF_SELFTEST=1 \
 	  $(PY) -m pytest tests/python
 
 # The cache-study build (thesis chapter 8): EVF-Ray's kernel steps as separate functions, -O2 -g,
@@ -111,14 +110,11 @@ build-cachestudy: bootstrap
 	cmake $(CMAKE_COMMON) -B $(BUILD_CACHESTUDY) -DCMAKE_BUILD_TYPE=Release -DTETCAST_CACHE_STUDY=ON -DTETCAST_TESTS=OFF
 	ninja -C $(BUILD_CACHESTUDY) -j $(JOBS) tetcast
 
-# The perf gate's self-test build: TETCAST_INJECT_SLOWDOWN=N adds work per composited segment.
-# -O1: the self-test compares this binary only with itself (its own baseline), so it needs no
-# optimisation, and it compiles in two thirds of the time.
-build-perfinject: bootstrap
-	$(call say,build-perfinject: the tetcast CLI with an injectable slowdown into $(BUILD_PERFINJECT)/)
-	cmake $(CMAKE_COMMON) -B $(BUILD_PERFINJECT) -DCMAKE_BUILD_TYPE=Release -DTETCAST_PERF_INJECTION=ON \
-	  -DTETCAST_TESTS=OFF "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG"
-	ninja -C $(BUILD_PERFINJECT) -j $(JOBS) tetcast
+# The perf gate's self-test binary, in the Release build: the CLI with bunyk and the reference
+# renderer recompiled so that TETCAST_INJECT_SLOWDOWN=N adds work per composited segment.
+build-perfinject: build
+	$(call say,build-perfinject: $(BUILD)/bin/tetcast-perfinject (an injectable slowdown in bunyk and reference))
+	ninja -C $(BUILD) -j $(JOBS) tetcast-perfinject
 
 # The CI performance gate (analysis/perf_gate.py): Callgrind instruction counts of every renderer
 # on a small fixed workload against tests/perf/baseline.json; a rise of Ir beyond 2% fails.
@@ -183,4 +179,4 @@ test-slurm: build
 	bash scripts/test-slurm.sh
 
 clean:
-	rm -rf $(BUILD) $(BUILD_ASAN) $(BUILD_PERFINJECT) $(BUILD_CACHESTUDY)
+	rm -rf $(BUILD) $(BUILD_ASAN) $(BUILD_CACHESTUDY)

@@ -15,13 +15,9 @@ option(TETCAST_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(TETCAST_TESTS "Build the unit tests" ON)
 option(TETCAST_APPS "Build the command-line tools" ON)
 option(TETCAST_CACHE_STUDY "Cache-study build: EVF-Ray's kernel steps as separate, non-inlined functions (thesis ch. 8)" OFF)
-option(TETCAST_PERF_INJECTION "Perf-gate self-test build: TETCAST_INJECT_SLOWDOWN adds work per segment" OFF)
 
 add_compile_options(-Wall -Wextra)
 include(cmake/isa_level.cmake)
-if(TETCAST_PERF_INJECTION)
-  add_compile_definitions(TETCAST_PERF_INJECTION=1)
-endif()
 if(TETCAST_CACHE_STUDY)
   # One Callgrind entry per step of the thesis's decomposition (TFIZ, BBox, PVF, CVFC, CPxInF, CZS,
   # RGB, CmpNxFc, RdFc, FCBT, CmpFc, ClnBf, CmT); -O2 as the thesis compiled its measured code,
@@ -98,8 +94,20 @@ target_compile_definitions(tetcast_core PRIVATE
 
 if(TETCAST_APPS)
   file(GLOB TETCAST_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/tetcast/*.cpp)
-  add_executable(tetcast ${TETCAST_APP_SOURCES})
-  target_link_libraries(tetcast PRIVATE tetcast_core CLI11::CLI11)
+  # The CLI's objects, compiled once for tetcast and tetcast-perfinject.
+  add_library(tetcast_cli OBJECT ${TETCAST_APP_SOURCES})
+  target_link_libraries(tetcast_cli PUBLIC tetcast_core CLI11::CLI11)
+  add_executable(tetcast)
+  target_link_libraries(tetcast PRIVATE tetcast_cli)
+  # The perf gate's self-test binary (make build-perfinject, not built by default): the CLI with
+  # bunyk's and the reference renderer's sources compiled again with TETCAST_PERF_INJECTION, so that
+  # TETCAST_INJECT_SLOWDOWN=N adds work to their inner loops (render/perf_injection.h). Those two
+  # objects come before libtetcast_core.a on the link line, so the archive's own copies are never
+  # pulled in. Everything else is shared with tetcast: no second build of the whole tree.
+  add_executable(tetcast-perfinject EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/src/render/bunyk.cpp
+                                                    ${CMAKE_CURRENT_SOURCE_DIR}/src/render/reference.cpp)
+  target_compile_definitions(tetcast-perfinject PRIVATE TETCAST_PERF_INJECTION=1)
+  target_link_libraries(tetcast-perfinject PRIVATE tetcast_cli)
   # bin/tetcast.mesh-code: what the workflow's mesh jobs depend on (cmake/mesh_code_stamp.cmake).
   add_custom_target(tetcast_mesh_code ALL
     COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}

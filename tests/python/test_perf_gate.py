@@ -10,7 +10,7 @@ import pytest
 from analysis import perf_gate
 
 REPO = Path(__file__).resolve().parents[2]
-INJECT_BIN = Path(os.environ.get("TETCAST_PERFINJECT_BIN", REPO / "build-perfinject" / "bin" / "tetcast"))
+INJECT_BIN = Path(os.environ.get("TETCAST_PERFINJECT_BIN", REPO / "build" / "bin" / "tetcast-perfinject"))
 REQUIRED = os.environ.get("TETCAST_REQUIRE_PERF_SELFTEST") == "1"
 
 

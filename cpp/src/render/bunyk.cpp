@@ -16,6 +16,7 @@
 #include "integrate/segment_chain.h"
 #include "mesh/topology.h"
 #include "render/face_params.h"
+#include "render/perf_injection.h"
 #include "render/pixel_entry_lists.h"
 #include "render/ray_accumulator.h"
 #include "render/renderer.h"
@@ -188,6 +189,7 @@ class BunykRenderer final : public Renderer {
         }
         ++st.face_crossings;
         if (z_out > z_in)
+          TETCAST_INJECTED_WORK();  // only in tetcast-perfinject, for the perf gate's self-test
           acc.Add(chain.Segment(t_in, t_out, double(z_out - z_in) * frame.length_scale));
         z_done = z_out;
         if (acc.Done(term)) {

@@ -97,7 +97,6 @@ class TfSampler {
 // RayAccumulator::Add, with fused multiply-adds on FMA builds. A free always-inline function, not
 // a member beside Add: as a plain member it cost evfray-fast 13% more Ir on spx 128.
 [[gnu::always_inline]] inline void Composite(RayAccumulator& acc, const SegmentColor& s) {
-  TETCAST_INJECTED_WORK();
   const double w = 1 - acc.a;
   acc.r = MulAdd(w, s.r, acc.r);
   acc.g = MulAdd(w, s.g, acc.g);

@@ -1,7 +1,9 @@
 // A deliberate slowdown for testing the performance gate, compiled only into the gate's self-test
-// build (cmake -DTETCAST_PERF_INJECTION=ON). There, setting TETCAST_INJECT_SLOWDOWN=N makes every
-// composited segment do N extra operations: a change in the renderers' inner loop that the gate
-// must catch. In every other build TETCAST_INJECTED_WORK() is empty.
+// binary, tetcast-perfinject (cpp/CMakeLists.txt), whose bunyk and reference sources are built
+// with TETCAST_PERF_INJECTION. There, setting TETCAST_INJECT_SLOWDOWN=N makes every segment those
+// two composite do N extra operations: a change in a renderer's inner loop that the gate must
+// catch. Everywhere else TETCAST_INJECTED_WORK() is empty. The hook sits in the two renderers'
+// own loops, not in a shared header, so that no inline function has two definitions in one binary.
 #pragma once
 
 #ifdef TETCAST_PERF_INJECTION

@@ -3,7 +3,6 @@
 
 #include "integrate/integrator.h"
 #include "render/image.h"
-#include "render/perf_injection.h"
 
 namespace tetcast {
 
@@ -11,7 +10,6 @@ struct RayAccumulator {
   double r = 0, g = 0, b = 0, a = 0;
   // Composites a segment behind what is accumulated.
   void Add(const SegmentColor& s) {
-    TETCAST_INJECTED_WORK();
     const double w = 1 - a;
     r += w * s.r;
     g += w * s.g;

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "core/parallel.h"
+#include "render/perf_injection.h"
 #include "render/ray_accumulator.h"
 #include "render/renderer.h"
 #include "mesh/hex.h"
@@ -170,6 +171,7 @@ class ReferenceRenderer final : public Renderer {
             }
             last_z = std::max(last_z, s.z1);
             ++st.face_crossings;
+            TETCAST_INJECTED_WORK();  // only in tetcast-perfinject, for the perf gate's self-test
             acc.Add(frame.integrator.Segment(s.t0, s.t1, (s.z1 - s.z0) * frame.length_scale));
             if (acc.Done(term)) {
               ++st.early_terminations;
