@@ -103,7 +103,7 @@ test-python:
 	TETCAST_PERFINJECT_BIN=$(abspath $(BUILD))/bin/tetcast-perfinject TETCAST_REQUIRE_PERF_SELFTEST=1 \
 	  $(PY) -m pytest tests/python
 
-# The cache-study build (thesis chapter 8): EVF-Ray's kernel steps as separate functions, -O2 -g,
+# The cache-study build (thesis chapter 8): EVF-Ray's kernel steps as separate functions, -O2 -g1,
 # for the Callgrind per-function tables; the optimised build/ stays unchanged.
 build-cachestudy: bootstrap
 	$(call say,build-cachestudy: the tetcast CLI with EVF-Ray split into the thesis's functions into $(BUILD_CACHESTUDY)/)

@@ -188,9 +188,10 @@ class BunykRenderer final : public Renderer {
           break;
         }
         ++st.face_crossings;
-        if (z_out > z_in)
+        if (z_out > z_in) {
           TETCAST_INJECTED_WORK();  // only in tetcast-perfinject, for the perf gate's self-test
           acc.Add(chain.Segment(t_in, t_out, double(z_out - z_in) * frame.length_scale));
+        }
         z_done = z_out;
         if (acc.Done(term)) {
           ++st.early_terminations;
