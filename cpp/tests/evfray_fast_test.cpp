@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <random>
 #include <set>
 
 #include "core/error.h"
@@ -160,6 +162,68 @@ TEST(EvfRayFastSegment, InlineExpIsAccurate) {
   EXPECT_TRUE(std::isnan(evffast::ExpMinus(std::nan(""))));
 }
 
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// The batch's exp is ExpMinus bit for bit below 700, 0 from 700 to +inf, and a NaN for a NaN.
+TEST(EvfRayFastSegment, BatchExpIsTheInlineExpBitForBit) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 700);
+  for (int i = 0; i < 200000; ++i) {
+    const double x = i < 100000 ? u(rng) : (i - 100000) * 7e-3;
+    ASSERT_TRUE(SameBits(evffast::ExpMinusNoBranch(x), evffast::ExpMinus(x))) << x;
+  }
+  for (const double x : {-0.0, -1e-300, -0.5, 1e-320, 699.9999999999999})
+    EXPECT_TRUE(SameBits(evffast::ExpMinusNoBranch(x), evffast::ExpMinus(x))) << x;
+  for (const double x : {700.0, 700.5, 745.2, 1e10, 1e300, HUGE_VAL}) EXPECT_EQ(evffast::ExpMinusNoBranch(x), 0.0) << x;
+  EXPECT_TRUE(std::isnan(evffast::ExpMinusNoBranch(std::nan(""))));
+  EXPECT_TRUE(std::isnan(evffast::ExpMinusNoBranch(-std::nan(""))));
+}
+
+// Colors (the walk hands segments over in batches) gives each segment the bits Segment gives it
+// alone, for every batch length, with scalars outside [0, 1], NaN scalars, zero, tiny and huge
+// lengths, on the thesis and the psi maths (nearest and bilinear).
+TEST(EvfRayFastSegment, BatchColorsAreTheSegmentsBitForBit) {
+  const TransferFunction tf = TransferFunction::Preset("rainbow", "test");
+  const evffast::ThesisSegment thesis{evffast::TfSampler(tf)};
+  const evffast::PsiSegment nearest{evffast::TfSampler(tf), &SharedPsiTable(64), true};
+  const evffast::PsiSegment bilinear{evffast::TfSampler(tf), &SharedPsiTable(64), false};
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-0.1, 1.1), l(0, 3);
+  auto check = [&](const auto& policy, const char* what) {
+    std::size_t checked = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+      const int n = 1 + trial % evffast::kSegmentBatch;
+      float t[evffast::kSegmentBatch];
+      double len[evffast::kSegmentBatch];
+      for (int i = 0; i < n; ++i) {
+        t[i] = static_cast<float>(u(rng));
+        const int kind = static_cast<int>(rng() % 16);
+        len[i] = kind == 0 ? 0.0 : kind == 1 ? 1e-300 : kind == 2 ? 1e300 : kind == 3 ? 700.0 : l(rng);
+        if (kind == 4) t[i] = std::nanf("");
+      }
+      const TfSample first = policy.At(u(rng));
+      TfSample in = first;
+      SegmentColor got[evffast::kSegmentBatch];
+      policy.Colors(in, t, len, n, got);
+      TfSample prev = first;
+      for (int i = 0; i < n; ++i, ++checked) {
+        const TfSample out = policy.At(double(t[i]));
+        const SegmentColor want = policy.Segment(prev, out, len[i]);
+        prev = out;
+        ASSERT_TRUE(SameBits(got[i].r, want.r) && SameBits(got[i].g, want.g) && SameBits(got[i].b, want.b) &&
+                    (SameBits(got[i].a, want.a) || (std::isnan(got[i].a) && std::isnan(want.a))))
+            << what << " trial " << trial << " segment " << i << " of " << n << ": t " << t[i] << " len " << len[i]
+            << " got a " << got[i].a << " want a " << want.a;
+      }
+      EXPECT_TRUE(SameBits(in.r, prev.r) && SameBits(in.tau, prev.tau)) << what << ": the last exit is the next entry";
+    }
+    EXPECT_GT(checked, 6000u) << what;
+  };
+  check(thesis, "thesis");
+  check(nearest, "psi nearest");
+  check(bilinear, "psi bilinear");
+}
+
 Scene ReentryScene(int threads, const std::string& extra = "") {
   return SceneFromYaml("camera: {azimuth: 90, elevation: 10}\nimage: {width: 96, height: 96}\nextinction_scale: 4\n"
                        "integrator: psi\nthreads: " + std::to_string(threads) + "\n" + extra,
@@ -204,6 +268,21 @@ TEST(EvfRayFast, WalksTheSameCellsAsEvfRay) {
   EXPECT_NEAR(double(fast.stats.face_crossings), double(evf.stats.face_crossings), 1e-4 * evf.stats.face_crossings);
   EXPECT_EQ(fast.stats.rays, evf.stats.rays);
   EXPECT_EQ(fast.stats.rays_lost, 0u);
+}
+
+// The walk runs up to a batch of steps ahead of the integration. A ray that becomes opaque
+// mid-batch must count the steps of a walk that stops there, and composite nothing after it.
+TEST(EvfRayFast, EarlyTerminationMidBatchCountsOnlyTheStepsIntegrated) {
+  const Mesh mesh = MakeSynthMesh("delaunay");
+  const Scene scene = ReentryScene(1, "termination_opacity: 0.4\n");
+  const RenderResult fast = RenderMesh("evfray-fast", mesh, scene), evf = RenderMesh("evfray", mesh, scene);
+  const RenderResult whole = RenderMesh("evfray-fast", mesh, ReentryScene(1));
+  ASSERT_GT(fast.stats.early_terminations, fast.stats.rays / 4);
+  // Walking on past the opaque point would add up to a batch of steps for each terminated ray.
+  EXPECT_LT(double(fast.stats.face_crossings), 0.9 * double(whole.stats.face_crossings));
+  EXPECT_NEAR(double(fast.stats.face_crossings), double(evf.stats.face_crossings), 1e-4 * evf.stats.face_crossings);
+  EXPECT_EQ(fast.stats.early_terminations, evf.stats.early_terminations);
+  ExpectAgreement(fast, RenderMesh("reference", mesh, scene), scene, "termination at 0.4");
 }
 
 TEST(EvfRayFast, AblationVariantsRenderTheSameImage) {

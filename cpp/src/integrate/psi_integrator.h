@@ -32,6 +32,9 @@ class PsiTable {
     const int j = static_cast<int>(ClampGamma(gb) * (n_ - 1) + 0.5);
     return table_[static_cast<std::size_t>(i) * n_ + j];
   }
+  // The entry at row-major cell i * size() + j (Nearest's, for callers that compute the cells
+  // of many lookups first; sizes are at most 4096, so a cell fits an int).
+  float At(int cell) const { return table_[static_cast<std::size_t>(cell)]; }
   int size() const { return n_; }
   std::size_t Bytes() const { return table_.size() * sizeof(float); }
 

@@ -18,6 +18,8 @@
 //     face that replaces that vertex);
 //   - the transfer-function sample of a segment's exit is the next segment's entry sample, and
 //     the thesis and psi integrators are called without a virtual call;
+//   - the walk runs a batch of steps ahead of the integration, which colours the batch's
+//     segments in vectorized passes (Walk);
 //   - vertices and tets renumbered along a Morton curve, 20 bytes of connectivity per tet.
 // Threads take groups of visible faces or image tiles (work_split) from a shared counter; each
 // run's colour is computed by one thread from the same inputs, and the compositor orders a
@@ -264,6 +266,20 @@ class EvfRayFastRenderer final : public Renderer {
   // the kept edge's and the two just computed: nothing else is needed to interpolate its depth
   // and scalar. When d lies straight behind a vertex (s exactly 0: a line of zero length), the
   // ray leaves by the face that replaces that vertex, in the limit, with the same weights.
+  //
+  // The walk and the integration take turns over batches of kBatch steps: the walk goes ahead
+  // and leaves each segment's exit scalar, length and depth in a small buffer; then the policy
+  // colours the batch's segments (Colors, in passes over the batch that GCC vectorizes: the exp,
+  // the gammas, the psi cells and reads) and they are composited in order. Each segment's
+  // arithmetic and the compositing order are those of a walk that integrates as it goes, so the
+  // image is the same bit for bit. What changes: segment by segment, the reorder window held
+  // one step of the walk and one segment's integration, whose exp is a chain of 11 dependent
+  // fused multiply-adds; now the segments are independent work, four to a vector. 2026-12-14,
+  // peer-vfray at 512, one thread: -35% frame time on blunt and post, -19% on spx2
+  // (docs/performance.md). A ray that becomes opaque mid-batch has walked up to kBatch - 1
+  // steps too far: their counters (ties, zero-length edges) are counted, their steps are not.
+  static constexpr int kBatch = kSegmentBatch;
+
   template <typename Policy>
   evf::RunResult Walk(uint32_t cur, uint32_t a, uint32_t b, uint32_t c, Real wa, Real wb, Real wc, Real px, Real py,
                       Real z_in, Real t_in, long limit, const Policy& policy, RayAccumulator& acc, Counters& n) const {
@@ -276,80 +292,105 @@ class EvfRayFastRenderer final : public Renderer {
     const ScreenVertex<Real>* verts = verts_.data();
     ScreenVertex<Real> A = AtPixel(verts[a], px, py), B = AtPixel(verts[b], px, py), C = AtPixel(verts[c], px, py);
     long steps = 0;
-    for (;;) {
-      if (steps >= limit) [[unlikely]] {
-        ++n.step_bound;
-        r.lost = true;
-        break;
-      }
-      const CompactTet& k = tets[cur];
-      const uint32_t d = k.xr ^ a ^ b ^ c;
-      const ScreenVertex<Real> P = AtPixel(verts[d], px, py);
-      uint32_t drop;
-      const Real sa = Edge(P, A, n);
-      if (sa > 0) {
-        const Real sb = Edge(P, B, n);
-        if (sb < 0) {  // leaves by (a, b, d)
-          drop = c, c = d, C = P;
-          wa = -sb, wb = sa;
-        } else if (sb > 0) {
-          const Real sc = Edge(P, C, n);
-          if (sc != 0) {  // leaves by (d, b, c)
-            drop = a, a = d, A = P;
-            wb = std::max(Real(0), -sc), wc = sb;
-          } else {  // d straight behind c
-            drop = c, c = d, C = P;
-          }
-        } else {  // d straight behind b
-          drop = b, b = d, B = P;
+    // One batch: the segments' exit scalars, lengths and depths, and the step each ends.
+    Real seg_t[kBatch], seg_z[kBatch];
+    double seg_len[kBatch];
+    long seg_step[kBatch];
+    bool walking = true, at_bound = false;
+    while (walking) {
+      int segs = 0;
+      for (unsigned i = 0; i < kBatch; ++i) {
+        if (steps >= limit) [[unlikely]] {
+          at_bound = true;
+          walking = false;
+          break;
         }
-      } else if (sa < 0) {
-        const Real sc = Edge(P, C, n);
-        if (sc > 0) {  // leaves by (a, d, c)
-          drop = b, b = d, B = P;
-          wa = sc, wc = -sa;
-        } else if (sc < 0) {
+        const CompactTet& k = tets[cur];
+        const uint32_t d = k.xr ^ a ^ b ^ c;
+        const ScreenVertex<Real> P = AtPixel(verts[d], px, py);
+        uint32_t drop;
+        const Real sa = Edge(P, A, n);
+        if (sa > 0) {
           const Real sb = Edge(P, B, n);
-          if (sb != 0) {  // leaves by (d, b, c)
-            drop = a, a = d, A = P;
-            wb = -sc, wc = std::max(Real(0), sb);
-          } else {
+          if (sb < 0) {  // leaves by (a, b, d)
+            drop = c, c = d, C = P;
+            wa = -sb, wb = sa;
+          } else if (sb > 0) {
+            const Real sc = Edge(P, C, n);
+            if (sc != 0) {  // leaves by (d, b, c)
+              drop = a, a = d, A = P;
+              wb = std::max(Real(0), -sc), wc = sb;
+            } else {  // d straight behind c
+              drop = c, c = d, C = P;
+            }
+          } else {  // d straight behind b
             drop = b, b = d, B = P;
           }
-        } else {
-          drop = c, c = d, C = P;
+        } else if (sa < 0) {
+          const Real sc = Edge(P, C, n);
+          if (sc > 0) {  // leaves by (a, d, c)
+            drop = b, b = d, B = P;
+            wa = sc, wc = -sa;
+          } else if (sc < 0) {
+            const Real sb = Edge(P, B, n);
+            if (sb != 0) {  // leaves by (d, b, c)
+              drop = a, a = d, A = P;
+              wb = -sc, wc = std::max(Real(0), sb);
+            } else {
+              drop = b, b = d, B = P;
+            }
+          } else {
+            drop = c, c = d, C = P;
+          }
+        } else {  // d straight behind a
+          drop = a, a = d, A = P;
         }
-      } else {  // d straight behind a
-        drop = a, a = d, A = P;
-      }
-      const uint32_t next = k.nb[(a < drop) + (b < drop) + (c < drop)];
-      if (next != kBoundary) __builtin_prefetch(&tets[next]);
+        const uint32_t next = k.nb[(a < drop) + (b < drop) + (c < drop)];
+        if (next != kBoundary) __builtin_prefetch(&tets[next]);
 
-      const Real sum = wa + wb + wc;
-      Real z_out = z_in, t_out = t_in;
-      if (sum > 0) [[likely]] {
-        const Real inv = Real(1) / sum;
-        z_out = MulAdd(wa, A.z, MulAdd(wb, B.z, wc * C.z)) * inv;
-        t_out = MulAdd(wa, A.t, MulAdd(wb, B.t, wc * C.t)) * inv;
-      } else {
-        ++n.no_weight;
+        const Real sum = wa + wb + wc;
+        Real z_out = z_in, t_out = t_in;
+        if (sum > 0) [[likely]] {
+          const Real inv = Real(1) / sum;
+          z_out = MulAdd(wa, A.z, MulAdd(wb, B.z, wc * C.z)) * inv;
+          t_out = MulAdd(wa, A.t, MulAdd(wb, B.t, wc * C.t)) * inv;
+        } else {
+          ++n.no_weight;
+        }
+        ++steps;
+        // Rounding at a sliver can put the exit a hair before the entry: no segment, no step back.
+        if (z_out > z_in) {
+          seg_t[segs] = t_out;
+          seg_z[segs] = z_out;
+          seg_len[segs] = double(z_out - z_in) * length_scale;
+          seg_step[segs] = steps;
+          ++segs;
+          z_in = z_out;
+          t_in = t_out;
+        }
+        if (next == kBoundary) {
+          walking = false;
+          break;
+        }
+        cur = next;
       }
-      ++steps;
-      // Rounding at a sliver can put the exit a hair before the entry: no segment, no step back.
-      if (z_out > z_in) {
-        const typename Policy::Sample s_out = policy.At(t_out);
-        Composite(acc, policy.Segment(s_in, s_out, double(z_out - z_in) * length_scale));
-        s_in = s_out;
-        z_in = z_out;
+      SegmentColor color[kBatch];
+      policy.Colors(s_in, seg_t, seg_len, segs, color);
+      for (int i = 0; i < segs; ++i) {
+        Composite(acc, color[i]);
+        r.z1 = seg_z[i];
+        if (acc.Done(term)) {
+          r.terminated = true;
+          steps = seg_step[i];
+          walking = at_bound = false;
+          break;
+        }
       }
-      if (acc.Done(term)) {
-        r.terminated = true;
-        break;
-      }
-      if (next == kBoundary) break;
-      cur = next;
     }
-    r.z1 = z_in;
+    if (at_bound) {
+      ++n.step_bound;
+      r.lost = true;
+    }
     r.crossings = static_cast<uint32_t>(steps);
     n.crossings += static_cast<uint64_t>(steps);
     return r;

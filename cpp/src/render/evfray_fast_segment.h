@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -94,6 +95,43 @@ class TfSampler {
   return p * scale;
 }
 
+// ExpMinus for a batch of segments: the same bits for every x < 700, a NaN for a NaN, computed
+// without a branch and with 2^-k from integer arithmetic on the rounding sum's bits (k is its
+// low mantissa bits), so that GCC can vectorize a loop of it (AVX2 has no double -> int64
+// conversion). Past 700 the polynomial is computed and discarded.
+[[gnu::always_inline]] inline double ExpMinusNoBranch(double x) {
+  constexpr double kRound = 6755399441055744.0;
+  const double kr = MulAdd(x, 1.4426950408889634, kRound);
+  const double k = kr - kRound;
+  const double r = MulAdd(k, 1.9082149292705877e-10, MulAdd(k, 0.6931471803691238, -x));
+  double p = 1.0 / 39916800;
+  p = MulAdd(p, r, 1.0 / 3628800);
+  p = MulAdd(p, r, 1.0 / 362880);
+  p = MulAdd(p, r, 1.0 / 40320);
+  p = MulAdd(p, r, 1.0 / 5040);
+  p = MulAdd(p, r, 1.0 / 720);
+  p = MulAdd(p, r, 1.0 / 120);
+  p = MulAdd(p, r, 1.0 / 24);
+  p = MulAdd(p, r, 1.0 / 6);
+  p = MulAdd(p, r, 0.5);
+  p = MulAdd(p, r, 1.0);
+  p = MulAdd(p, r, 1.0);
+  // Unsigned, so that the garbage k of a discarded x wraps instead of overflowing.
+  const uint64_t ki = std::bit_cast<uint64_t>(kr) - std::bit_cast<uint64_t>(kRound);
+  const double scale = std::bit_cast<double>((uint64_t(1023) - ki) << 52);
+  const double e = p * scale;
+  // 0 for 700 <= x <= +inf, else e (a NaN x gives a NaN e, as r is NaN). Decided on x's bits
+  // (positive doubles order as their bits) and applied as a mask: GCC vectorizes neither a
+  // floating-point comparison (it may trap) nor a select on one.
+  const int64_t xi = std::bit_cast<int64_t>(x);
+  const bool big = (xi >= std::bit_cast<int64_t>(700.0)) & (xi <= std::bit_cast<int64_t>(HUGE_VAL));
+  const uint64_t keep = uint64_t(big) - 1;  // all ones unless big
+  return std::bit_cast<double>(std::bit_cast<uint64_t>(e) & keep);
+}
+
+// How many segments a walk hands to a policy's Colors at a time (evfray_fast.cpp, Walk).
+inline constexpr int kSegmentBatch = 32;
+
 // RayAccumulator::Add, with fused multiply-adds on FMA builds. A free always-inline function, not
 // a member beside Add: as a plain member it cost evfray-fast 13% more Ir on spx 128.
 [[gnu::always_inline]] inline void Composite(RayAccumulator& acc, const SegmentColor& s) {
@@ -117,6 +155,23 @@ struct ThesisSegment {
     const double h = 0.5 * alpha;
     return {(f.r + b.r) * h, (f.g + b.g) * h, (f.b + b.b) * h, alpha};
   }
+  // Segment for a batch, in passes as PsiSegment::Colors does (the exp pass is vectorized).
+  template <typename T>
+  [[gnu::always_inline]] void Colors(Sample& in, const T* t, const double* len, int n, SegmentColor* out) const {
+    Sample s[kSegmentBatch + 1];
+    double zeta[kSegmentBatch];
+    s[0] = in;
+    for (int i = 0; i < n; ++i) s[i + 1] = At(double(t[i]));
+    in = s[n];
+    for (int i = 0; i < n; ++i) zeta[i] = 0.5 * (s[i].tau + s[i + 1].tau) * len[i];
+    for (int i = 0; i < n; ++i) zeta[i] = ExpMinusNoBranch(zeta[i]);
+    for (int i = 0; i < n; ++i) {
+      const double alpha = 1 - zeta[i];
+      const double h = 0.5 * alpha;
+      const Sample &f = s[i], &b = s[i + 1];
+      out[i] = {(f.r + b.r) * h, (f.g + b.g) * h, (f.b + b.b) * h, alpha};
+    }
+  }
 };
 
 struct PsiSegment {
@@ -139,6 +194,47 @@ struct PsiSegment {
     const double wf = 1 - psi, wb = psi - zeta;
     return {MulAdd(f.r, wf, b.r * wb), MulAdd(f.g, wf, b.g * wb), MulAdd(f.b, wf, b.b * wb), alpha};
   }
+  // The colours of n <= kSegmentBatch consecutive segments of one ray (the first enters with
+  // sample `in`, segment i leaves at scalar t[i] after len[i]), Segment's arithmetic for each,
+  // in passes over the batch: the segments are independent, so the exp's chain of 11 fused
+  // multiply-adds of one overlaps the others' (and GCC vectorizes the exp and gamma passes),
+  // where segment by segment the reorder window held about two. `in` becomes the last exit.
+  template <typename T>
+  [[gnu::always_inline]] void Colors(Sample& in, const T* t, const double* len, int n, SegmentColor* out) const {
+    Sample s[kSegmentBatch + 1];
+    double df[kSegmentBatch], db[kSegmentBatch], zeta[kSegmentBatch], gf[kSegmentBatch], gb[kSegmentBatch];
+    s[0] = in;
+    for (int i = 0; i < n; ++i) s[i + 1] = At(double(t[i]));
+    in = s[n];
+    for (int i = 0; i < n; ++i) df[i] = s[i].tau * len[i], db[i] = s[i + 1].tau * len[i];
+    for (int i = 0; i < n; ++i) zeta[i] = ExpMinusNoBranch(0.5 * (df[i] + db[i]));
+    for (int i = 0; i < n; ++i) {
+      const double pf = 1 + df[i], pb = 1 + db[i], inv = 1 / (pf * pb);
+      gf[i] = df[i] * pb * inv, gb[i] = db[i] * pf * inv;
+    }
+    double psi[kSegmentBatch];
+    if (nearest) {
+      // PsiTable::Nearest in two passes: the cells (vectorized), then the reads.
+      int cell[kSegmentBatch];
+      const int m = table->size() - 1;
+      for (int i = 0; i < n; ++i)
+        cell[i] = static_cast<int>(PsiTable::ClampGamma(gf[i]) * m + 0.5) * (m + 1) +
+                  static_cast<int>(PsiTable::ClampGamma(gb[i]) * m + 0.5);
+      for (int i = 0; i < n; ++i) psi[i] = table->At(cell[i]);
+    } else {
+      for (int i = 0; i < n; ++i) psi[i] = table->Bilinear(gf[i], gb[i]);
+    }
+    for (int i = 0; i < n; ++i) {
+      const double alpha = 1 - zeta[i];
+      if (!(alpha > 0)) {
+        out[i] = {};
+        continue;
+      }
+      const double wf = 1 - psi[i], wb = psi[i] - zeta[i];
+      const Sample &f = s[i], &b = s[i + 1];
+      out[i] = {MulAdd(f.r, wf, b.r * wb), MulAdd(f.g, wf, b.g * wb), MulAdd(f.b, wf, b.b * wb), alpha};
+    }
+  }
 };
 
 // Anything else (linear; psi split at control points; the ablation's virtual call): the
@@ -150,6 +246,14 @@ struct VirtualSegment {
   const Integrator* integ;
   Sample At(double t) const { return {t}; }
   SegmentColor Segment(const Sample& f, const Sample& b, double len) const { return integ->Segment(f.t, b.t, len); }
+  template <typename T>
+  void Colors(Sample& in, const T* t, const double* len, int n, SegmentColor* out) const {
+    for (int i = 0; i < n; ++i) {
+      const Sample s = At(double(t[i]));
+      out[i] = Segment(in, s, len[i]);
+      in = s;
+    }
+  }
 };
 
 }  // namespace tetcast::evffast
