@@ -234,9 +234,20 @@ def bench_sha256(path: str) -> str | None:
     return shas[0] if len(shas) == 1 else None
 
 
+# What the benchmark binary recorded about itself and the run, which describe a measurement
+# better than the checkout does when the table is built (it may have moved on, or be edited).
+BENCH_PROVENANCE = ("git_commit", "git_dirty", "date")
+
+
+def bench_provenance(path: str) -> dict[str, str]:
+    ctx = json.loads(Path(path).read_text(encoding="utf-8")).get("context", {})
+    return {k: str(ctx[k]) for k in BENCH_PROVENANCE if ctx.get(k) not in (None, "")}
+
+
 def build_table(p: PerformanceSettings, time_files: Sequence[str], ir_files: Sequence[str],
                 provenance_of: Callable[[str], Provenance]) -> pd.DataFrame:
-    """``provenance_of(dataset_sha256)`` gives the provenance of a row."""
+    """``provenance_of(dataset_sha256)`` gives the provenance of a row; the git commit, tree state and
+    date that the benchmark binary put in its JSON context replace the checkout's."""
     ir: dict[tuple[str, str], dict[str, Any]] = {}
     for f in ir_files:
         r = json.loads(Path(f).read_text(encoding="utf-8"))
@@ -249,6 +260,7 @@ def build_table(p: PerformanceSettings, time_files: Sequence[str], ir_files: Seq
         dataset, size_i = stem["dataset"], int(stem["size"])
         measured = bench_rows(f)
         prov = provenance_of(bench_sha256(f) or "unknown: not in the benchmark context").as_dict()
+        prov.update(bench_provenance(f))
         for algo, threads_i, split in variants(p):
             m = measured.get((algo, threads_i, split), {"missing_reason": "not in the benchmark output"})
             cg = ir.get((dataset, algo), {})

@@ -87,6 +87,20 @@ def test_medians_rates_and_ratios(tmp_path: Path) -> None:
     assert row(df, 512, "evfray", 1).dataset_sha256 == "n/a"  # from provenance_of
 
 
+def test_a_row_carries_the_commit_and_date_of_the_binary_that_measured_it(tmp_path: Path) -> None:
+    # The checkout can have moved on (or be edited) by the time the table is built.
+    f = bench_json(tmp_path / "blunt-512.json", 512, {"evfray@t1": [0.5]}, 1000)
+    doc = json.loads(Path(f).read_text())
+    doc["context"].update(git_commit="0123abc", git_dirty="false", date="2026-12-14T00:17:19+00:00")
+    Path(f).write_text(json.dumps(doc))
+    df = performance.build_table(SETTINGS, [f], [], lambda sha: PROV)
+    r = row(df, 512, "evfray", 1)
+    assert (r.git_commit, r.git_dirty, r.date) == ("0123abc", "false", "2026-12-14T00:17:19+00:00")
+    assert r.compiler == PROV.compiler  # what the context does not say comes from provenance_of
+    # Without them in the context, the checkout's provenance stands.
+    assert row(make_table(tmp_path), 512, "evfray", 1).git_commit == PROV.git_commit
+
+
 def test_missing_measurements_are_empty_with_a_reason(tmp_path: Path) -> None:
     df = make_table(tmp_path)
     fast = row(df, 512, "evfray-fast", 1)
