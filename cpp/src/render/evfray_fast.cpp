@@ -275,7 +275,7 @@ class EvfRayFastRenderer final : public Renderer {
   // image is the same bit for bit. What changes: segment by segment, the reorder window held
   // one step of the walk and one segment's integration, whose exp is a chain of 11 dependent
   // fused multiply-adds; now the segments are independent work, four to a vector. 2026-12-14,
-  // peer-vfray at 512, one thread: -35% frame time on blunt and post, -19% on spx2
+  // peer-vfray at 512, one thread: -36% frame time on blunt and post, -20% on spx2
   // (docs/performance.md). A ray that becomes opaque mid-batch has walked up to kBatch - 1
   // steps too far: their counters (ties, zero-length edges) are counted, their steps are not.
   static constexpr int kBatch = kSegmentBatch;
@@ -374,10 +374,10 @@ class EvfRayFastRenderer final : public Renderer {
         }
         cur = next;
       }
-      SegmentColor color[kBatch];
-      policy.Colors(s_in, seg_t, seg_len, segs, color);
+      ColorBatch color;
+      policy.Colors(s_in, seg_t, seg_len, segs, color.c);
       for (int i = 0; i < segs; ++i) {
-        Composite(acc, color[i]);
+        Composite(acc, color.c[i]);
         r.z1 = seg_z[i];
         if (acc.Done(term)) {
           r.terminated = true;

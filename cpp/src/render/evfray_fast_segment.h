@@ -132,6 +132,15 @@ class TfSampler {
 // How many segments a walk hands to a policy's Colors at a time (evfray_fast.cpp, Walk).
 inline constexpr int kSegmentBatch = 32;
 
+// A batch's colours, left uninitialized: SegmentColor's members start at 0, and zeroing 32 of
+// them for every batch cost about 4 instructions a tet step.
+struct ColorBatch {
+  union {
+    SegmentColor c[kSegmentBatch];
+  };
+  ColorBatch() {}
+};
+
 // RayAccumulator::Add, with fused multiply-adds on FMA builds. A free always-inline function, not
 // a member beside Add: as a plain member it cost evfray-fast 13% more Ir on spx 128.
 [[gnu::always_inline]] inline void Composite(RayAccumulator& acc, const SegmentColor& s) {
