@@ -68,14 +68,19 @@ class TfSampler {
   std::vector<int> grid_;
 };
 
-// exp(-x) for x >= 0, inline (glibc's exp is a call and twice the instructions here): x = k ln2 + r
-// with |r| <= ln2 / 2, exp(-r) by its Taylor polynomial to degree 11 (relative error < 1e-14),
-// times 2^-k built in the exponent bits; Horner's steps are fused multiply-adds on FMA builds.
-// Underflows to 0 beyond x = 700; NaN stays NaN.
-[[gnu::always_inline]] inline double ExpMinus(double x) {
-  if (!(x < 700)) return x == x ? 0.0 : x;
-  constexpr double kRound = 6755399441055744.0;  // 1.5 * 2^52: adding it rounds to an integer
-  const double k = MulAdd(x, 1.4426950408889634, kRound) - kRound;
+// exp(-x) = 2^-k exp(-r) with x = k ln2 + r, |r| <= ln2 / 2: the rounding sum kr = x log2(e) +
+// 1.5 * 2^52 (k = kr - 1.5 * 2^52, and k is also kr's low mantissa bits) and exp(-r) by its
+// Taylor polynomial to degree 11 (relative error < 1e-14); Horner's steps are fused
+// multiply-adds on FMA builds. ExpMinus and ExpMinusNoBranch differ only in how they build 2^-k
+// and cut off large x.
+inline constexpr double kExpRound = 6755399441055744.0;  // 1.5 * 2^52: adding it rounds to an integer
+struct ExpReduced {
+  double kr;  // x log2(e) + kExpRound
+  double p;   // exp(-r)
+};
+[[gnu::always_inline]] inline ExpReduced ExpMinusReduced(double x) {
+  const double kr = MulAdd(x, 1.4426950408889634, kExpRound);
+  const double k = kr - kExpRound;
   const double r = MulAdd(k, 1.9082149292705877e-10, MulAdd(k, 0.6931471803691238, -x));  // -x + k ln2, two parts
   double p = 1.0 / 39916800;
   p = MulAdd(p, r, 1.0 / 3628800);
@@ -89,35 +94,28 @@ class TfSampler {
   p = MulAdd(p, r, 0.5);
   p = MulAdd(p, r, 1.0);
   p = MulAdd(p, r, 1.0);
-  const int64_t bits = (int64_t(1023) - static_cast<int64_t>(k)) << 52;
+  return {kr, p};
+}
+
+// exp(-x) for x >= 0, inline (glibc's exp is a call and twice the instructions here), with 2^-k
+// built in the exponent bits. Underflows to 0 beyond x = 700; NaN stays NaN.
+[[gnu::always_inline]] inline double ExpMinus(double x) {
+  if (!(x < 700)) return x == x ? 0.0 : x;
+  const ExpReduced e = ExpMinusReduced(x);
+  const int64_t bits = (int64_t(1023) - static_cast<int64_t>(e.kr - kExpRound)) << 52;
   double scale;
   std::memcpy(&scale, &bits, sizeof scale);
-  return p * scale;
+  return e.p * scale;
 }
 
 // ExpMinus for a batch of segments: the same bits for every x < 700, a NaN for a NaN, computed
-// without a branch and with 2^-k from integer arithmetic on the rounding sum's bits (k is its
-// low mantissa bits), so that GCC can vectorize a loop of it (AVX2 has no double -> int64
-// conversion). Past 700 the polynomial is computed and discarded.
+// without a branch and with 2^-k from integer arithmetic on the rounding sum's bits, so that GCC
+// can vectorize a loop of it (AVX2 has no double -> int64 conversion). Past 700 the polynomial
+// is computed and discarded.
 [[gnu::always_inline]] inline double ExpMinusNoBranch(double x) {
-  constexpr double kRound = 6755399441055744.0;
-  const double kr = MulAdd(x, 1.4426950408889634, kRound);
-  const double k = kr - kRound;
-  const double r = MulAdd(k, 1.9082149292705877e-10, MulAdd(k, 0.6931471803691238, -x));
-  double p = 1.0 / 39916800;
-  p = MulAdd(p, r, 1.0 / 3628800);
-  p = MulAdd(p, r, 1.0 / 362880);
-  p = MulAdd(p, r, 1.0 / 40320);
-  p = MulAdd(p, r, 1.0 / 5040);
-  p = MulAdd(p, r, 1.0 / 720);
-  p = MulAdd(p, r, 1.0 / 120);
-  p = MulAdd(p, r, 1.0 / 24);
-  p = MulAdd(p, r, 1.0 / 6);
-  p = MulAdd(p, r, 0.5);
-  p = MulAdd(p, r, 1.0);
-  p = MulAdd(p, r, 1.0);
+  const auto [kr, p] = ExpMinusReduced(x);
   // Unsigned, so that the garbage k of a discarded x wraps instead of overflowing.
-  const uint64_t ki = std::bit_cast<uint64_t>(kr) - std::bit_cast<uint64_t>(kRound);
+  const uint64_t ki = std::bit_cast<uint64_t>(kr) - std::bit_cast<uint64_t>(kExpRound);
   const double scale = std::bit_cast<double>((uint64_t(1023) - ki) << 52);
   const double e = p * scale;
   // 0 for 700 <= x <= +inf, else e (a NaN x gives a NaN e, as r is NaN). Decided on x's bits
@@ -133,7 +131,7 @@ class TfSampler {
 inline constexpr int kSegmentBatch = 32;
 
 // A batch's colours, left uninitialized: SegmentColor's members start at 0, and zeroing 32 of
-// them for every batch cost about 4 instructions a tet step.
+// them for every batch cost about 5 instructions a tet step.
 struct ColorBatch {
   union {
     SegmentColor c[kSegmentBatch];
