@@ -26,14 +26,15 @@ class PsiTable {
     const float* r1 = r0 + n_;
     return (1 - u) * ((1 - v) * r0[0] + v * r0[1]) + u * ((1 - v) * r1[0] + v * r1[1]);
   }
-  double Nearest(double gf, double gb) const {
-    // Round to nearest; the arguments are >= 0, so adding 0.5 and truncating does it.
+  double Nearest(double gf, double gb) const { return At(NearestCell(gf, gb)); }
+  // Nearest's entry as a row-major cell i * size() + j, for callers that compute the cells of
+  // many lookups first (sizes are at most 4096, so a cell fits an int). Round to nearest: the
+  // clamped arguments are >= 0, so adding 0.5 and truncating does it.
+  int NearestCell(double gf, double gb) const {
     const int i = static_cast<int>(ClampGamma(gf) * (n_ - 1) + 0.5);
     const int j = static_cast<int>(ClampGamma(gb) * (n_ - 1) + 0.5);
-    return table_[static_cast<std::size_t>(i) * n_ + j];
+    return i * n_ + j;
   }
-  // The entry at row-major cell i * size() + j (Nearest's, for callers that compute the cells
-  // of many lookups first; sizes are at most 4096, so a cell fits an int).
   float At(int cell) const { return table_[static_cast<std::size_t>(cell)]; }
   int size() const { return n_; }
   std::size_t Bytes() const { return table_.size() * sizeof(float); }

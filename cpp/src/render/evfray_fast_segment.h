@@ -223,10 +223,7 @@ struct PsiSegment {
     if (nearest) {
       // PsiTable::Nearest in two passes: the cells (vectorized), then the reads.
       int cell[kSegmentBatch];
-      const int m = table->size() - 1;
-      for (int i = 0; i < n; ++i)
-        cell[i] = static_cast<int>(PsiTable::ClampGamma(gf[i]) * m + 0.5) * (m + 1) +
-                  static_cast<int>(PsiTable::ClampGamma(gb[i]) * m + 0.5);
+      for (int i = 0; i < n; ++i) cell[i] = table->NearestCell(gf[i], gb[i]);
       for (int i = 0; i < n; ++i) psi[i] = table->At(cell[i]);
     } else {
       for (int i = 0; i < n; ++i) psi[i] = table->Bilinear(gf[i], gb[i]);
