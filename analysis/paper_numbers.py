@@ -230,10 +230,12 @@ PERFORMANCE_KEYS = {  # key: column of tables/performance_summary.csv
     "fast.msteps": "evfray-fast_msteps_per_s",
     "fast.ir_per_step": "evfray-fast_ir_per_step",
     "fast.bytes_ratio": "evfray-fast_bytes_ratio",
+    "fast.ir_vs_authors": "evfray-fast_ir_vs_authors",
     "fast.speedup": "evfray-fast_t2_speedup",
     "fast.tiles_speedup": "evfray-fast_t2_tiles_speedup",
     "evfray.vs_authors": "evfray_vs_authors",
     "evfray.vs_vtk_bunyk": "evfray_vs_vtk_bunyk",
+    "evfray.ir_vs_authors": "evfray_ir_vs_authors",
     "evfray.speedup": "evfray_t2_speedup",
     "evfray.tiles_speedup": "evfray_t2_tiles_speedup",
 }

@@ -12,7 +12,11 @@ the authors' own scene (``--scene peer-vfray``), single and multi-thread:
 - bytes: the renderer's own structures at their peak (its memory ledger), against the bytes of the
   mesh (16 B a vertex, 16 B a tet), its connectivity (16 B a tet) and the float RGBA image;
 - ratios: to the faithful ``evfray`` in the same run, to the reference points of the issue (the
-  authors' EVF-Ray code, VTK's Bunyk; ../shared/docs/PEER_SCENES.md), and the thread speedup.
+  authors' EVF-Ray code, VTK's Bunyk; ../shared/docs/PEER_SCENES.md), and the thread speedup;
+- instructions against a reference code's (``ir_vs_<peer>``: its instructions per tet step over
+  ours, above 1 when tetcast executes fewer). Unlike a ratio of times to a fixed reference time, it
+  does not move with the load of a shared machine. Ours are counted at ``callgrind_size``, the
+  reference's at the size it is given for (a step's count varies little with the image size).
 
 Outputs, under the results directory:
   performance/time/<dataset>-<size>.json            Google Benchmark's JSON of one process
@@ -49,7 +53,7 @@ CONNECTIVITY_BYTES = 16  # four neighbours
 PIXEL_BYTES = 16  # RGBA in float
 
 LATEX_COLUMNS = ("dataset", "size", "algorithm", "threads", "work_split", "frame_s", "msteps_per_s", "ir_per_step",
-                 "bytes_ratio", "vs_evfray", "vs_authors", "speedup")
+                 "bytes_ratio", "vs_evfray", "vs_authors", "ir_vs_authors", "speedup")
 
 
 class PerformanceInputError(ValueError):
@@ -71,6 +75,8 @@ class PerformanceSettings:
     # Reference frame times (seconds, single thread unless the key says otherwise):
     # {peer: {dataset: {size: seconds}}}.
     reference: Mapping[str, Mapping[str, Mapping[int, float]]] = field(default_factory=dict)
+    # Reference instructions per tet step (Callgrind, single thread): {peer: {dataset: {size: Ir/step}}}.
+    reference_ir: Mapping[str, Mapping[str, Mapping[int, float]]] = field(default_factory=dict)
 
     @property
     def enabled(self) -> bool:
@@ -79,8 +85,10 @@ class PerformanceSettings:
 
 def parse_settings(section: Mapping[str, Any] | None) -> PerformanceSettings:
     s = dict(section or {})
-    ref = {peer: {ds: {int(k): float(v) for k, v in sizes.items()} for ds, sizes in by_ds.items()}
-           for peer, by_ds in (s.get("reference") or {}).items()}
+    def by_peer(key: str) -> dict[str, dict[str, dict[int, float]]]:
+        return {peer: {ds: {int(k): float(v) for k, v in sizes.items()} for ds, sizes in by_ds.items()}
+                for peer, by_ds in (s.get(key) or {}).items()}
+
     return PerformanceSettings(
         datasets=tuple(s.get("datasets", ())),
         sizes=tuple(int(x) for x in s.get("sizes", ())),
@@ -91,7 +99,8 @@ def parse_settings(section: Mapping[str, Any] | None) -> PerformanceSettings:
         scene=str(s.get("scene", "peer-vfray")),
         binary=str(s.get("binary", "build/bin/tetcast-bench")),
         callgrind_size=int(s.get("callgrind_size", 256)),
-        reference=ref,
+        reference=by_peer("reference"),
+        reference_ir=by_peer("reference_ir_per_step"),
     )
 
 
@@ -304,6 +313,9 @@ def build_table(p: PerformanceSettings, time_files: Sequence[str], ir_files: Seq
         for peer, col in (("authors", "vs_authors"), ("vtk_bunyk", "vs_vtk_bunyk")):
             ref = p.reference.get(peer, {}).get(r["dataset"], {}).get(r["size"])
             r[col] = ratio(ref, t) if r["threads"] == 1 else None
+        for peer, by_ds in p.reference_ir.items():
+            ref = by_ds.get(r["dataset"], {}).get(r["size"])
+            r[f"ir_vs_{peer}"] = ratio(ref, r.get("ir_per_step")) if r["threads"] == 1 else None
         # Frame time over the same renderer's at the smallest size (1024 over 512: 4 if time
         # follows the pixel count).
         s0 = smallest[(r["dataset"], r["algorithm"], r["threads"], split)]
@@ -312,7 +324,7 @@ def build_table(p: PerformanceSettings, time_files: Sequence[str], ir_files: Seq
     df = pd.DataFrame(recs)
     first = ["dataset", "size", "algorithm", "threads", "work_split", "frame_s", "frame_s_min", "repetitions", "tet_steps",
              "msteps_per_s", "ir_per_step", "ir_size", "bytes_total", "yardstick_bytes", "bytes_ratio", "vs_evfray",
-             "vs_authors", "vs_vtk_bunyk", "speedup", "time_over_smallest", "rays", "rays_lost", "missing_reason"]
+             "vs_authors", "vs_vtk_bunyk", "ir_vs_authors", "speedup", "time_over_smallest", "rays", "rays_lost", "missing_reason"]
     df = df[[c for c in first if c in df.columns] + [c for c in df.columns if c not in first]]
     return df.sort_values(["dataset", "size", "threads", "algorithm", "work_split"]).reset_index(drop=True)
 
@@ -324,8 +336,9 @@ SUMMARY_FAITHFUL, SUMMARY_TUNED = "evfray", "evfray-fast"
 def summary_table(p: PerformanceSettings, df: pd.DataFrame) -> pd.DataFrame:
     """One row per (dataset, size): the authors' time, then ``evfray`` and ``evfray-fast`` on one
     thread (seconds and the ratio to the authors' code; evfray also to VTK's Bunyk), evfray-fast's
-    tet steps per second, instructions per step, bytes over the yardstick, its two-thread time and
-    speedup with each work split. The highest thread count measured stands for "two threads". Empty
+    tet steps per second, instructions per step, bytes over the yardstick, both renderers'
+    instructions against the authors' code's (where its count is given), evfray-fast's two-thread
+    time and speedup with each work split. The highest thread count measured stands for "two threads". Empty
     where not measured."""
     if df.empty:
         return pd.DataFrame()
@@ -348,6 +361,7 @@ def summary_table(p: PerformanceSettings, df: pd.DataFrame) -> pd.DataFrame:
             f"{t}_s": cell(g, t, 1, "frame_s"), f"{t}_vs_authors": cell(g, t, 1, "vs_authors"),
             f"{t}_msteps_per_s": cell(g, t, 1, "msteps_per_s"), f"{t}_ir_per_step": cell(g, t, 1, "ir_per_step"),
             f"{t}_bytes_ratio": cell(g, t, 1, "bytes_ratio"),
+            f"{f}_ir_vs_authors": cell(g, f, 1, "ir_vs_authors"), f"{t}_ir_vs_authors": cell(g, t, 1, "ir_vs_authors"),
             f"{t}_t{top}_s": cell(g, t, top, "frame_s"), f"{t}_t{top}_speedup": cell(g, t, top, "speedup"),
             f"{t}_t{top}_tiles_speedup": cell(g, t, top, "speedup", TILES),
             f"{f}_t{top}_speedup": cell(g, f, top, "speedup"),

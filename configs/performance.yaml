@@ -32,3 +32,8 @@ performance:
   reference:
     authors: {blunt: {512: 0.46, 1024: 1.77}, post: {512: 1.37, 1024: 4.76}, spx2: {512: 1.10, 1024: 3.72}}
     vtk_bunyk: {blunt: {512: 2.13, 1024: 8.56}, post: {512: 2.68, 1024: 9.70}}
+  # The authors' ray-cast kernel under Callgrind (../shared/docs/PEER_SCENES.md): 5.94 G instructions
+  # for 12,495,848 tet steps on spx2 at 512. The table's ir_vs_authors is this over ours, a ratio that
+  # does not move with the machine's load as the ratios of times do.
+  reference_ir_per_step:
+    authors: {spx2: {512: 475.4}}

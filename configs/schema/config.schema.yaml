@@ -387,6 +387,15 @@ properties:
             type: object
             additionalProperties: {type: number, exclusiveMinimum: 0}
         default: {}
+      reference_ir_per_step:
+        description: "reference codes' instructions per tet step (Callgrind, single thread): {peer: {dataset: {size: Ir per step}}}"
+        type: object
+        additionalProperties:
+          type: object
+          additionalProperties:
+            type: object
+            additionalProperties: {type: number, exclusiveMinimum: 0}
+        default: {}
 
 $defs:
   algorithm:

@@ -17,6 +17,7 @@ PROV = Provenance("c0ffee", "false", "test", "n/a", "gcc", "cpu", "2026-01-01T00
 SETTINGS_SECTION = {
     "datasets": ["blunt"], "sizes": [512, 1024], "threads": [1, 2], "algorithms": ["evfray", "evfray-fast"],
     "repetitions": 3, "reference": {"authors": {"blunt": {512: 0.46}}},
+    "reference_ir_per_step": {"authors": {"blunt": {512: 940.0}}},
 }
 SETTINGS = performance.parse_settings(SETTINGS_SECTION)
 
@@ -81,6 +82,11 @@ def test_medians_rates_and_ratios(tmp_path: Path) -> None:
     assert pd.isna(row(df, 512, "evfray-fast", 2).vs_authors)  # the reference times are single thread
     assert row(df, 1024, "evfray", 1).time_over_smallest == pytest.approx(3.2)
     assert row(df, 512, "evfray", 1).ir_per_step == pytest.approx(470.0)
+    # The authors' instructions per step over ours: where both are known, one thread.
+    assert row(df, 512, "evfray", 1).ir_vs_authors == pytest.approx(2.0)
+    assert pd.isna(row(df, 1024, "evfray", 1).ir_vs_authors)  # no reference count at 1024
+    assert pd.isna(row(df, 512, "evfray", 2).ir_vs_authors)
+    assert pd.isna(row(df, 512, "evfray-fast", 1).ir_vs_authors)  # ours is missing, with its reason
     yard = 10 * 16 + 20 * 32 + 16 * 512 * 512
     assert row(df, 512, "evfray", 1).yardstick_bytes == yard
     assert row(df, 512, "evfray", 1).bytes_ratio == pytest.approx((1000 + 16 * 512 * 512) / yard)
@@ -181,6 +187,7 @@ def test_summary_has_one_row_per_dataset_and_size_with_the_issue_ratios(tmp_path
     assert r512["evfray-fast_s"] == pytest.approx(0.1) and r512["evfray-fast_vs_authors"] == pytest.approx(4.6)
     assert r512["evfray-fast_t2_speedup"] == pytest.approx(2.0) and r512.evfray_t2_speedup == pytest.approx(2.0)
     assert r512["evfray-fast_msteps_per_s"] == pytest.approx(0.01)
+    assert r512.evfray_ir_vs_authors == pytest.approx(2.0) and pd.isna(r512["evfray-fast_ir_vs_authors"])
     r1024 = s[s["size"] == 1024].iloc[0]
     assert pd.isna(r1024.authors_s) and pd.isna(r1024.evfray_vs_authors)  # no reference time given
     assert pd.isna(r1024["evfray-fast_t2_s"])  # not measured: empty, not 0
