@@ -16,7 +16,8 @@ the authors' own scene (``--scene peer-vfray``), single and multi-thread:
 - instructions against a reference code's (``ir_vs_<peer>``: its instructions per tet step over
   ours, above 1 when tetcast executes fewer). Unlike a ratio of times to a fixed reference time, it
   does not move with the load of a shared machine. Ours are counted at ``callgrind_size``, the
-  reference's at the size it is given for (a step's count varies little with the image size).
+  reference's at the size it is given for (evfray-fast's count a step barely varies with the
+  image size; the faithful renderers', which reuse more computed faces at larger sizes, fall a few percent).
 
 Outputs, under the results directory:
   performance/time/<dataset>-<size>.json            Google Benchmark's JSON of one process
