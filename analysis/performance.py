@@ -237,9 +237,13 @@ def bench_rows(path: str) -> dict[tuple[str, int, str], dict[str, Any]]:
     return out
 
 
-def bench_sha256(path: str) -> str | None:
-    """The mesh checksum tetcast-bench put in its JSON context (sha256/<mesh name>)."""
-    ctx = json.loads(Path(path).read_text(encoding="utf-8")).get("context", {})
+def bench_context(path: str) -> dict[str, Any]:
+    """The context tetcast-bench put in its JSON (the run's and the binary's own description)."""
+    return json.loads(Path(path).read_text(encoding="utf-8")).get("context", {})
+
+
+def bench_sha256(ctx: Mapping[str, Any]) -> str | None:
+    """The mesh checksum in a bench context (sha256/<mesh name>)."""
     shas = [v for k, v in ctx.items() if k.startswith("sha256/")]
     return shas[0] if len(shas) == 1 else None
 
@@ -249,8 +253,7 @@ def bench_sha256(path: str) -> str | None:
 BENCH_PROVENANCE = ("git_commit", "git_dirty", "date")
 
 
-def bench_provenance(path: str) -> dict[str, str]:
-    ctx = json.loads(Path(path).read_text(encoding="utf-8")).get("context", {})
+def bench_provenance(ctx: Mapping[str, Any]) -> dict[str, str]:
     return {k: str(ctx[k]) for k in BENCH_PROVENANCE if ctx.get(k) not in (None, "")}
 
 
@@ -269,8 +272,9 @@ def build_table(p: PerformanceSettings, time_files: Sequence[str], ir_files: Seq
             raise PerformanceInputError(f"{f}: not named <dataset>-<size>.json")
         dataset, size_i = stem["dataset"], int(stem["size"])
         measured = bench_rows(f)
-        prov = provenance_of(bench_sha256(f) or "unknown: not in the benchmark context").as_dict()
-        prov.update(bench_provenance(f))
+        ctx = bench_context(f)
+        prov = provenance_of(bench_sha256(ctx) or "unknown: not in the benchmark context").as_dict()
+        prov.update(bench_provenance(ctx))
         for algo, threads_i, split in variants(p):
             m = measured.get((algo, threads_i, split), {"missing_reason": "not in the benchmark output"})
             cg = ir.get((dataset, algo), {})
