@@ -1,0 +1,622 @@
+"""The VTK peer: renders a tetrahedral mesh with VTK's unstructured-grid volume mappers in the scene
+of the authors' EVF-Ray code (``configs/scenes/peer-vfray.yaml``, ``../shared/docs/PEER_SCENES.md``)
+and times each frame.
+
+Run as ``python -m analysis.peers.vtk_runner --mesh MESH.vtk --mapper MAPPER --size N ...``. VTK
+comes from ``requirements-peers.txt`` (``make peers``); this module imports it only inside
+``main`` so that the rest of the package and its tests load without it.
+
+Mappers:
+
+- ``bunyk-preint``: ``vtkUnstructuredGridVolumeRayCastMapper`` (Bunyk's traversal) with
+  ``vtkUnstructuredGridPreIntegration`` (VTK's default integrator for point scalars).
+- ``bunyk-linear``: the same mapper with ``vtkUnstructuredGridLinearRayIntegrator``, the exact
+  integral for colours and extinctions linear between transfer-function nodes.
+- ``zsweep``: ``vtkUnstructuredGridVolumeZSweepMapper`` with its default integrator (the same
+  pre-integration table).
+
+The scene. The runner normalises the mesh itself as the authors' code does (bounding box centred at
+the origin, divided by its largest half-extent; scalar s' = (s - min) / (max - min)) and computes
+L_max, the longest tet edge after normalisation. The camera is orthographic along +z with view-up
+(0, -1, 0). VTK casts the ray of image column x through normalised device coordinate 2x/N - 1
+(no half-pixel offset; rows alike), so a parallel scale of N/(N-1) with the focal point moved by
+1/(N-1) towards +x and towards -y puts column i on x = 2i/(N-1) - 1 and, once VTK's bottom-up rows
+are flipped, output row j on y = 2j/(N-1) - 1 (row 0 at y = -1). Colour: four flat bands of the
+256-entry table, each edge a ramp of width ``BAND_EDGE_WIDTH`` in s'. VTK turns a scalar opacity
+value o with unit distance d into an extinction coefficient o / d per world unit, so opacity 0.2
+with unit distance L_max is tau = 0.2 / L_max, the scene's 0.2 per L_max.
+
+The image. VTK's mappers convert each ray's float RGBA to 8 bits (truncation) and draw that image
+as a texture with linear filtering across the viewport, whose texel mapping blends neighbouring
+rays by up to half a pixel towards the image borders; the window is therefore not the ray image.
+For the Bunyk mappers the runner re-casts every ray after the timed frames with the mapper's own
+ray iterator and integrator (VTK's per-pixel loop, including its stop at opacity 0.99, written
+here with VTK's objects) to get the float values before VTK's clamp, NaN included. For ZSweep,
+whose internals are not exposed, the image is the window read back (8 bits, texture-filtered).
+
+Exit codes: 0 done; 2 bad arguments; 3 bad mesh (the message names the file); 4 VTK not installed;
+5 no off-screen OpenGL window could be made.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import resource
+import statistics
+import struct
+import sys
+import time
+import zlib
+from pathlib import Path
+from typing import Any
+
+from analysis.atomic import atomic_path
+
+MAPPERS = ("bunyk-preint", "bunyk-linear", "zsweep")
+
+EXIT_BAD_MESH = 3
+EXIT_NO_VTK = 4
+EXIT_NO_WINDOW = 5
+
+NO_VTK_MESSAGE = "vtk is not installed: run `make peers` (pip install -r requirements-peers.txt)"
+
+# The scene's transfer function: 256 entries indexed floor(255 s'), four flat bands of 64 entries.
+TABLE_ENTRIES = 256
+BAND_COLOURS = ((1.0, 0.0, 0.0), (1.0, 1.0, 0.0), (0.0, 1.0, 1.0), (0.0, 0.0, 1.0))
+EXTINCTION = 0.2  # per L_max
+# VTK's colour functions are piecewise linear: a band edge is a ramp from the lower band's colour
+# at edge - BAND_EDGE_WIDTH to the upper band's at the edge (entry 64 starts at s' = 64/255).
+BAND_EDGE_WIDTH = 1e-6
+
+# Offscreen OpenGL windows to try, in order, when VTK_DEFAULT_OPENGL_WINDOW is not set: EGL with
+# Mesa's software renderer needs no X server and no GPU; OSMesa needs libOSMesa.
+WINDOW_CANDIDATES = ("vtkEGLRenderWindow", "vtkOSOpenGLRenderWindow")
+
+CAMERA_DISTANCE = 10.0  # the eye's distance from the z = 0 plane; orthographic, so only clipping
+
+
+class BadMesh(Exception):
+    """The mesh file cannot be rendered; the message names the file."""
+
+
+# ---------------------------------------------------------------------------------------------
+# Pure helpers (no VTK)
+
+
+def band_edges() -> list[float]:
+    """The s' values where a band starts: entry 64k of the table begins at s' = 64k/255."""
+    per_band = TABLE_ENTRIES // len(BAND_COLOURS)
+    return [per_band * k / (TABLE_ENTRIES - 1) for k in range(1, len(BAND_COLOURS))]
+
+
+def colour_nodes() -> list[tuple[float, tuple[float, float, float]]]:
+    """The (s', rgb) nodes of the piecewise-linear colour function that stands for the bands."""
+    nodes = [(0.0, BAND_COLOURS[0])]
+    for k, edge in enumerate(band_edges()):
+        nodes.append((edge - BAND_EDGE_WIDTH, BAND_COLOURS[k]))
+        nodes.append((edge, BAND_COLOURS[k + 1]))
+    nodes.append((1.0, BAND_COLOURS[-1]))
+    return nodes
+
+
+def camera_setup(size: int) -> dict[str, Any]:
+    """Orthographic camera that puts VTK's ray of column i on x = 2i/(N-1) - 1 and of (flipped) row
+    j on y = 2j/(N-1) - 1. VTK's ray of image column x is at device coordinate 2x/N - 1, so the
+    half-height h must satisfy h * 2/N = 2/(N-1) and the centre sits 1/(N-1) beyond the middle."""
+    if size < 2:
+        raise ValueError("the image must be at least 2 x 2")
+    half = size / (size - 1)
+    shift = 1.0 / (size - 1)
+    # Screen right is world +x; screen up is world -y (view-up (0, -1, 0)).
+    centre = (shift, -shift)
+    return {
+        "parallel_scale": half,
+        "focal_point": (centre[0], centre[1], 0.0),
+        "position": (centre[0], centre[1], -CAMERA_DISTANCE),
+        "view_up": (0.0, -1.0, 0.0),
+        "clipping_range": (CAMERA_DISTANCE - 2.0, CAMERA_DISTANCE + 2.0),
+    }
+
+
+def normalise(points, scalars):
+    """The authors' normalisation: the vertex bounding box centred at the origin and divided by its
+    largest half-extent; the scalar mapped to [0, 1] (a constant scalar maps to 0)."""
+    import numpy as np
+
+    lo = points.min(axis=0)
+    hi = points.max(axis=0)
+    half = float((hi - lo).max()) / 2.0
+    if not half > 0.0:
+        raise ValueError("the mesh has no extent")
+    centred = (points - (lo + hi) / 2.0) / half
+    smin = float(scalars.min())
+    smax = float(scalars.max())
+    if smax > smin:
+        s = (scalars - smin) / (smax - smin)
+    else:
+        s = np.zeros_like(scalars)
+    return centred, s, (smin, smax)
+
+
+def longest_edge(points, tets) -> float:
+    """The longest of the six edges of every tet."""
+    import numpy as np
+
+    longest = 0.0
+    for a, b in ((0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)):
+        d = points[tets[:, a]] - points[tets[:, b]]
+        longest = max(longest, float(np.sqrt((d * d).sum(axis=1)).max()))
+    return longest
+
+
+def medians(frames: list[dict[str, float]]) -> tuple[float, float]:
+    """Median wall and CPU seconds over frames 2..K, or the first frame when K == 1."""
+    steady = frames[1:] or frames[:1]
+    return (
+        statistics.median(f["wall_s"] for f in steady),
+        statistics.median(f["cpu_s"] for f in steady),
+    )
+
+
+def to_8bit(rgb):
+    """VTK's own conversion of a channel to 8 bits: truncation of 255 c, clamped to [0, 255] (NaN
+    counts as 0)."""
+    import numpy as np
+
+    v = np.nan_to_num(np.asarray(rgb, dtype=np.float64) * 255.0, nan=0.0, posinf=255.0, neginf=0.0)
+    return np.clip(np.floor(v), 0, 255).astype(np.uint8)
+
+
+def png_bytes(rgb8) -> bytes:
+    """An 8-bit RGB PNG of an (H, W, 3) uint8 array, row 0 first."""
+    import numpy as np
+
+    rgb8 = np.ascontiguousarray(rgb8, dtype=np.uint8)
+    h, w, _ = rgb8.shape
+    raw = b"".join(b"\x00" + rgb8[r].tobytes() for r in range(h))
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        crc = zlib.crc32(kind + data)
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", crc)
+
+    header = struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0)
+    body = chunk(b"IHDR", header) + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b"")
+    return b"\x89PNG\r\n\x1a\n" + body
+
+
+def differences(mapper: str, image_source: str) -> list[str]:
+    """Every remaining difference between what VTK renders here and tetcast's peer-vfray scene."""
+    out = [
+        "Colour bands: VTK's colour transfer function is piecewise linear, so each band edge is a "
+        f"ramp of width {BAND_EDGE_WIDTH:g} in s' ending at 64k/255, not a jump between table "
+        "entries.",
+        "Transfer-function lookup: VTK evaluates its continuous colour function at the scalar, "
+        "tetcast reads the 256-entry table at floor(255 s').",
+        "Early termination: VTK's Bunyk mapper stops a ray once its opacity reaches 0.99 after a "
+        "batch of intersections (hard-coded); tetcast's scene has none. ZSweep composites every "
+        "fragment."
+        if mapper != "zsweep"
+        else "Early termination: ZSweep composites every fragment, as tetcast's scene does.",
+        "8-bit conversion: VTK truncates 255 c clamped to [0, 255] inside the mapper (a NaN "
+        "becomes "
+        "0), like tetcast's truncation; the float image here is "
+        + (
+            "the mapper's own rays re-cast with its iterator and integrator, before that clamp."
+            if image_source == "rays"
+            else "the window read back: VTK's 8-bit ray image drawn as a linearly filtered "
+            "texture, "
+            "which blends neighbouring rays by up to half a pixel towards the borders (exact only "
+            "at the centre column and row)."
+        ),
+        "Compositing: VTK composites front to back (acc += (1 - acc_alpha) segment), the same "
+        "result as tetcast's back-to-front over operator up to float rounding.",
+        "Ray positions: VTK's rays of the Bunyk mapper pass through pixel corners of its own "
+        "image space; the camera is set so that they fall on x, y = 2i/(N-1) - 1 as in tetcast, "
+        "to float rounding of VTK's projection.",
+        "Degenerate faces: VTK's Bunyk traversal can return NaN scalars and wrong lengths for rays "
+        "that graze faces seen edge-on; tetcast's scene handles them its own way.",
+    ]
+    if mapper == "bunyk-preint" or mapper == "zsweep":
+        out += [
+            "Integration: VTK's vtkUnstructuredGridPreIntegration looks up a 128 x 128 x 256 table "
+            "(scalar front, scalar back, length) with nearest entries, lengths scaled to the "
+            "largest cell bounding-box diagonal; tetcast's scene uses a 512 x 512 Psi table of "
+            "partial pre-integration with exact colours per segment.",
+            "Pre-integration table: VTK fills it incrementally (longer lengths composited from "
+            "shorter ones) with its partial pre-integration integrator, an approximation of the "
+            "exact integral.",
+        ]
+    if mapper == "bunyk-linear":
+        out += [
+            "Integration: VTK's linear ray integrator uses the exact Psi (through Dawson's "
+            "integral) instead of a 512 x 512 table, and splits each segment at every "
+            "transfer-function node it crosses, so a band edge inside a tet changes colour there; "
+            "tetcast's scene interpolates between the colours at the segment's ends."
+        ]
+    if mapper == "zsweep":
+        out += [
+            "ZSweep rasterises faces onto pixels with its own scan conversion, single-threaded; "
+            "pixels whose centre lies on a face's edge can be taken or left differently from "
+            "tetcast's ray-face tests.",
+        ]
+    return out
+
+
+def write_atomic_bytes(path: str, data: bytes) -> None:
+    with atomic_path(path) as tmp:
+        with open(tmp, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+
+
+def write_npy(path: str, array) -> None:
+    import numpy as np
+
+    with atomic_path(path) as tmp:
+        with open(tmp, "wb") as f:
+            np.save(f, array)
+            f.flush()
+            os.fsync(f.fileno())
+
+
+# ---------------------------------------------------------------------------------------------
+# VTK
+
+
+def import_vtk():
+    """The VTK classes the runner uses, as one namespace. Only the modules it needs are loaded
+    (``vtkmodules.all`` takes seconds more); the two OpenGL modules register the classes that
+    stand in for the abstract render window and ray-cast image display at run time."""
+    import types
+
+    from vtkmodules import (
+        vtkCommonCore,
+        vtkCommonDataModel,
+        vtkIOLegacy,
+        vtkRenderingCore,
+        vtkRenderingOpenGL2,  # noqa: F401
+        vtkRenderingVolume,
+        vtkRenderingVolumeOpenGL2,  # noqa: F401
+    )
+
+    namespace = types.SimpleNamespace()
+    modules = (vtkCommonCore, vtkCommonDataModel, vtkIOLegacy, vtkRenderingCore, vtkRenderingVolume)
+    for module in modules:
+        for name in dir(module):
+            if name.startswith(("vtk", "VTK_")):
+                setattr(namespace, name, getattr(module, name))
+    return namespace
+
+
+def open_window(vtk, size: int):
+    """An off-screen render window of a class that can render here: VTK_DEFAULT_OPENGL_WINDOW when
+    set, otherwise the first of WINDOW_CANDIDATES that supports OpenGL."""
+    wanted = os.environ.get("VTK_DEFAULT_OPENGL_WINDOW")
+    candidates = (wanted,) if wanted else WINDOW_CANDIDATES
+    tried = []
+    for name in candidates:
+        os.environ["VTK_DEFAULT_OPENGL_WINDOW"] = name
+        window = vtk.vtkRenderWindow()
+        window.SetOffScreenRendering(1)
+        window.SetSize(size, size)
+        window.SetMultiSamples(0)
+        window.SetAlphaBitPlanes(1)
+        got = window.GetClassName()
+        if got == name and window.SupportsOpenGL():
+            return window
+        tried.append(f"{name} (got {got})")
+        window.Finalize()
+    if not wanted:
+        del os.environ["VTK_DEFAULT_OPENGL_WINDOW"]
+    raise RuntimeError("no off-screen OpenGL window works here; tried " + ", ".join(tried))
+
+
+def load_mesh(vtk, path: str):
+    """Reads a legacy VTK unstructured grid of tetrahedra with one point scalar array; returns the
+    normalised grid, its numpy points and tets, and the raw scalar range."""
+    import numpy as np
+    from vtkmodules.util import numpy_support as ns
+
+    if not Path(path).is_file():
+        raise BadMesh(f"{path}: no such file")
+    reader = vtk.vtkUnstructuredGridReader()
+    reader.SetFileName(path)
+    if not reader.IsFileUnstructuredGrid():
+        raise BadMesh(f"{path}: not a legacy VTK unstructured grid")
+    reader.ReadAllScalarsOn()
+    reader.Update()
+    grid = reader.GetOutput()
+    if grid is None or grid.GetNumberOfPoints() == 0:
+        raise BadMesh(f"{path}: no points")
+    ncells = grid.GetNumberOfCells()
+    if ncells == 0:
+        raise BadMesh(f"{path}: no tetrahedra")
+    # GetCellTypes returns the per-cell array from VTK 9.6 on; GetCellTypesArray before.
+    version = (vtk.vtkVersion.GetVTKMajorVersion(), vtk.vtkVersion.GetVTKMinorVersion())
+    types_array = grid.GetCellTypes() if version >= (9, 6) else grid.GetCellTypesArray()
+    types = ns.vtk_to_numpy(types_array)
+    if not np.all(types == vtk.VTK_TETRA):
+        bad = int(np.count_nonzero(types != vtk.VTK_TETRA))
+        raise BadMesh(f"{path}: {bad} of {ncells} cells are not tetrahedra")
+    pd = grid.GetPointData()
+    scalars = pd.GetScalars()
+    if scalars is None:
+        one = [pd.GetArray(i) for i in range(pd.GetNumberOfArrays())]
+        one = [a for a in one if a is not None and a.GetNumberOfComponents() == 1]
+        scalars = one[0] if len(one) == 1 else None
+    if scalars is None or scalars.GetNumberOfComponents() != 1:
+        raise BadMesh(f"{path}: no point scalar array (one component per point)")
+    s = ns.vtk_to_numpy(scalars).astype(np.float64)
+    if not np.all(np.isfinite(s)):
+        raise BadMesh(f"{path}: the point scalar has non-finite values")
+    pts = ns.vtk_to_numpy(grid.GetPoints().GetData()).astype(np.float64)
+    conn = ns.vtk_to_numpy(grid.GetCells().GetConnectivityArray()).astype(np.int64)
+    tets = conn.reshape(-1, 4)
+    try:
+        npts, ns_scalar, srange = normalise(pts, s)
+    except ValueError as e:
+        raise BadMesh(f"{path}: {e}") from None
+
+    out = vtk.vtkUnstructuredGrid()
+    points = vtk.vtkPoints()
+    points.SetDataTypeToDouble()
+    points.SetData(ns.numpy_to_vtk(npts, deep=True))
+    out.SetPoints(points)
+    out.SetCells(vtk.VTK_TETRA, grid.GetCells())
+    arr = ns.numpy_to_vtk(ns_scalar, deep=True)
+    arr.SetName("scalar")
+    out.GetPointData().SetScalars(arr)
+    return out, npts, tets, srange
+
+
+def build_property(vtk, lmax: float):
+    colour = vtk.vtkColorTransferFunction()
+    colour.SetColorSpaceToRGB()
+    colour.ClampingOn()
+    for s, (r, g, b) in colour_nodes():
+        colour.AddRGBPoint(s, r, g, b)
+    opacity = vtk.vtkPiecewiseFunction()
+    opacity.AddPoint(0.0, EXTINCTION)
+    opacity.AddPoint(1.0, EXTINCTION)
+    prop = vtk.vtkVolumeProperty()
+    prop.SetColor(colour)
+    prop.SetScalarOpacity(opacity)
+    prop.SetScalarOpacityUnitDistance(lmax)
+    prop.ShadeOff()
+    prop.IndependentComponentsOn()
+    prop.SetInterpolationTypeToLinear()
+    return prop
+
+
+def build_mapper(vtk, mapper: str, threads: int):
+    """The mapper and its integrator (None for ZSweep's automatic choice), and the thread count it
+    actually uses."""
+    if mapper == "zsweep":
+        m = vtk.vtkUnstructuredGridVolumeZSweepMapper()
+        integrator = vtk.vtkUnstructuredGridPreIntegration()
+        used = 1  # ZSweep has no threads
+    else:
+        m = vtk.vtkUnstructuredGridVolumeRayCastMapper()
+        if mapper == "bunyk-preint":
+            integrator = vtk.vtkUnstructuredGridPreIntegration()
+        else:
+            integrator = vtk.vtkUnstructuredGridLinearRayIntegrator()
+        # The mapper's own vtkMultiThreader splits the image rows over this many threads.
+        m.SetNumberOfThreads(threads)
+        used = m.GetNumberOfThreads()
+    m.SetRayIntegrator(integrator)
+    m.SetAutoAdjustSampleDistances(0)  # else VTK coarsens the image to meet a frame rate
+    m.SetImageSampleDistance(1.0)
+    m.SetIntermixIntersectingGeometry(0)
+    return m, integrator, used
+
+
+def cast_rays(vtk, mapper, integrator, scalars, size: int):
+    """VTK's per-pixel loop of vtkUnstructuredGridVolumeRayCastMapper, run with the mapper's own ray
+    iterator and integrator after a frame: the float RGBA of every ray before VTK's 8-bit clamp,
+    with the same stop at opacity 0.99. Returns an (N, N, 4) float32 array in VTK's bottom-up row
+    order."""
+    import numpy as np
+
+    iterator = mapper.GetRayCastFunction().NewIterator()
+    if iterator is None:
+        raise RuntimeError("the Bunyk ray cast function is not initialised (no frame rendered)")
+    lengths = vtk.vtkDoubleArray()
+    near = vtk.vtkDataArray.CreateDataArray(scalars.GetDataType())
+    far = vtk.vtkDataArray.CreateDataArray(scalars.GetDataType())
+    image = np.zeros((size, size, 4), dtype=np.float32)
+    for y in range(size):
+        for x in range(size):
+            iterator.SetBounds(0.0, 1.0)
+            iterator.Initialize(x, y)
+            colour = [0.0, 0.0, 0.0, 0.0]
+            while True:
+                n = iterator.GetNextIntersections(None, lengths, scalars, near, far)
+                if n < 1:
+                    break
+                integrator.Integrate(lengths, near, far, colour)
+                if not colour[3] < 0.99:
+                    break
+            if colour[3] > 0.0 or math.isnan(colour[3]):
+                image[y, x] = colour
+    return image
+
+
+def read_window(vtk, window, size: int):
+    """The window's RGBA as an (N, N, 4) float32 array in [0, 1], bottom-up rows."""
+    import numpy as np
+    from vtkmodules.util import numpy_support as ns
+
+    grab = vtk.vtkWindowToImageFilter()
+    grab.SetInput(window)
+    grab.SetInputBufferTypeToRGBA()
+    grab.ReadFrontBufferOff()
+    grab.Update()
+    img = grab.GetOutput()
+    nx, ny, _ = img.GetDimensions()
+    data = ns.vtk_to_numpy(img.GetPointData().GetScalars()).reshape(ny, nx, 4)
+    if (nx, ny) != (size, size):
+        raise RuntimeError(f"the window is {nx} x {ny}, not {size} x {size}")
+    return data.astype(np.float32) / 255.0
+
+
+def parse_args(argv: list[str] | None) -> argparse.Namespace:
+    p = argparse.ArgumentParser(
+        prog="python -m analysis.peers.vtk_runner",
+        description="Render a tet mesh with VTK's unstructured-grid volume mappers in the "
+        "peer-vfray scene and time each frame.",
+    )
+    p.add_argument(
+        "--mesh", required=True, help="legacy VTK unstructured grid of tets, one point scalar"
+    )
+    p.add_argument("--mapper", required=True, choices=MAPPERS)
+    p.add_argument("--size", type=int, default=512, help="N for an N x N image")
+    p.add_argument(
+        "--threads",
+        type=int,
+        default=1,
+        help="threads of the Bunyk mapper's vtkMultiThreader (image rows split over them); "
+        "ZSweep is single-threaded",
+    )
+    p.add_argument(
+        "--frames", type=int, default=3, help="frames to render; the first is reported apart"
+    )
+    p.add_argument("--out", required=True, help="result JSON")
+    p.add_argument(
+        "--image", help="float32 (N, N, 4) .npy: RGB in [0, 1] and alpha, row 0 at y = -1"
+    )
+    p.add_argument("--png", help="8-bit RGB PNG, row 0 at y = -1")
+    a = p.parse_args(argv)
+    if a.size < 2:
+        p.error("--size must be at least 2")
+    if a.threads < 1:
+        p.error("--threads must be at least 1")
+    if a.frames < 1:
+        p.error("--frames must be at least 1")
+    return a
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parse_args(argv)
+    try:
+        import numpy as np
+
+        vtk = import_vtk()
+    except ImportError:
+        print(NO_VTK_MESSAGE, file=sys.stderr)
+        return EXIT_NO_VTK
+
+    try:
+        grid, points, tets, srange = load_mesh(vtk, args.mesh)
+    except BadMesh as e:
+        print(f"vtk_runner: {e}", file=sys.stderr)
+        return EXIT_BAD_MESH
+    lmax = longest_edge(points, tets)
+    if not lmax > 0.0:
+        print(f"vtk_runner: {args.mesh}: every tet edge has length 0", file=sys.stderr)
+        return EXIT_BAD_MESH
+
+    # The software OpenGL of the window only draws the finished image; keep it in this thread so
+    # that the process's CPU time is the mapper's.
+    os.environ.setdefault("LP_NUM_THREADS", "0")
+    try:
+        window = open_window(vtk, args.size)
+    except RuntimeError as e:
+        print(f"vtk_runner: {e}", file=sys.stderr)
+        return EXIT_NO_WINDOW
+
+    prop = build_property(vtk, lmax)
+    mapper, integrator, threads_used = build_mapper(vtk, args.mapper, args.threads)
+    mapper.SetInputData(grid)
+    volume = vtk.vtkVolume()
+    volume.SetMapper(mapper)
+    volume.SetProperty(prop)
+
+    renderer = vtk.vtkRenderer()
+    renderer.SetBackground(0.0, 0.0, 0.0)
+    renderer.SetBackgroundAlpha(0.0)
+    renderer.AddVolume(volume)
+    window.AddRenderer(renderer)
+    cam_setup = camera_setup(args.size)
+    camera = renderer.GetActiveCamera()
+    camera.ParallelProjectionOn()
+    camera.SetPosition(*cam_setup["position"])
+    camera.SetFocalPoint(*cam_setup["focal_point"])
+    camera.SetViewUp(*cam_setup["view_up"])
+    camera.SetParallelScale(cam_setup["parallel_scale"])
+    camera.SetClippingRange(*cam_setup["clipping_range"])
+
+    frames = []
+    for _ in range(args.frames):
+        w0 = time.perf_counter()
+        c0 = time.process_time()
+        window.Render()
+        c1 = time.process_time()
+        w1 = time.perf_counter()
+        frames.append({"wall_s": w1 - w0, "cpu_s": c1 - c0})
+    median_wall, median_cpu = medians(frames)
+
+    if args.mapper == "zsweep":
+        image_source = "window"
+        image = read_window(vtk, window, args.size)
+        nan_pixels = None
+    else:
+        image_source = "rays"
+        image = cast_rays(vtk, mapper, integrator, grid.GetPointData().GetScalars(), args.size)
+        nan_pixels = int(np.count_nonzero(np.isnan(image).any(axis=2)))
+    image = np.flipud(image)  # VTK's rows go bottom-up; output row 0 is y = -1
+    covered = int(np.count_nonzero(np.nan_to_num(image[..., 3]) > 0))
+    clamped = np.clip(np.nan_to_num(image, nan=0.0), 0.0, 1.0).astype(np.float32)
+
+    result = {
+        "mapper": args.mapper,
+        "vtk_version": vtk.vtkVersion.GetVTKVersion(),
+        "threads": threads_used,
+        "threads_requested": args.threads,
+        "threads_control": "vtkUnstructuredGridVolumeRayCastMapper.SetNumberOfThreads (its "
+        "vtkMultiThreader interleaves image rows)"
+        if args.mapper != "zsweep"
+        else "none: vtkUnstructuredGridVolumeZSweepMapper is single-threaded",
+        "integrator": integrator.GetClassName(),
+        "size": args.size,
+        "frames": frames,
+        "first_wall_s": frames[0]["wall_s"],
+        "first_cpu_s": frames[0]["cpu_s"],
+        "median_wall_s": median_wall,
+        "median_cpu_s": median_cpu,
+        "peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
+        "mesh": str(args.mesh),
+        "mesh_tets": int(tets.shape[0]),
+        "mesh_points": int(points.shape[0]),
+        "scalar_range": list(srange),
+        "longest_edge": lmax,
+        "extinction_per_world_unit": EXTINCTION / lmax,
+        "scalar_opacity": EXTINCTION,
+        "scalar_opacity_unit_distance": lmax,
+        "camera": {k: list(v) if isinstance(v, tuple) else v for k, v in cam_setup.items()},
+        "image_source": image_source,
+        "covered_pixels": covered,
+        "nan_pixels": nan_pixels,
+        "opengl_window": window.GetClassName(),
+        "differences": differences(args.mapper, image_source),
+    }
+    if nan_pixels is None:
+        result["nan_pixels_note"] = (
+            "ZSweep's float image is not exposed; VTK's 8-bit image has no NaN"
+        )
+
+    if args.image:
+        write_npy(args.image, clamped)
+    if args.png:
+        write_atomic_bytes(args.png, png_bytes(to_8bit(image[..., :3])))
+    write_atomic_bytes(args.out, (json.dumps(result, indent=2) + "\n").encode())
+    window.Finalize()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
