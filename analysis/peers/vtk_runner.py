@@ -31,8 +31,20 @@ as a texture with linear filtering across the viewport, whose texel mapping blen
 rays by up to half a pixel towards the image borders; the window is therefore not the ray image.
 For the Bunyk mappers the runner re-casts every ray after the timed frames with the mapper's own
 ray iterator and integrator (VTK's per-pixel loop, including its stop at opacity 0.99, written
-here with VTK's objects) to get the float values before VTK's clamp, NaN included. For ZSweep,
-whose internals are not exposed, the image is the window read back (8 bits, texture-filtered).
+here with VTK's objects) to get the float values before VTK's clamp, NaN included; it checks them
+against the window (``window_check_max_levels``: the re-cast rays in 8 bits, filtered as VTK
+displays them, against the window's pixels, about one level of filter rounding at most). For
+ZSweep, whose internals are not exposed, the image is the window read back (8 bits, filtered).
+
+Off-screen rendering needs no X server: unless VTK_DEFAULT_OPENGL_WINDOW says otherwise the runner
+asks VTK's wheel for ``vtkEGLRenderWindow`` (EGL with Mesa's software llvmpipe, the Debian packages
+of ``scripts/debian-packages-peers.txt``), then ``vtkOSOpenGLRenderWindow`` (OSMesa). The
+mappers compute the image on the CPU; OpenGL only draws it, kept in the calling thread
+(LP_NUM_THREADS=0 unless set) so that the process's CPU time is the mapper's.
+
+Timing: each frame is one ``vtkRenderWindow.Render()``, timed by wall clock and by the process's
+CPU time. The first frame also builds VTK's structures (Bunyk's face lists, the pre-integration
+table), so it is reported apart; the medians are over the others.
 
 Exit codes: 0 done; 2 bad arguments; 3 bad mesh (the message names the file); 4 VTK not installed;
 5 no off-screen OpenGL window could be made.
@@ -189,58 +201,72 @@ def png_bytes(rgb8) -> bytes:
 
 def differences(mapper: str, image_source: str) -> list[str]:
     """Every remaining difference between what VTK renders here and tetcast's peer-vfray scene."""
+    zsweep = mapper == "zsweep"
     out = [
         "Colour bands: VTK's colour transfer function is piecewise linear, so each band edge is a "
-        f"ramp of width {BAND_EDGE_WIDTH:g} in s' ending at 64k/255, not a jump between table "
-        "entries.",
-        "Transfer-function lookup: VTK evaluates its continuous colour function at the scalar, "
-        "tetcast reads the 256-entry table at floor(255 s').",
-        "Early termination: VTK's Bunyk mapper stops a ray once its opacity reaches 0.99 after a "
-        "batch of intersections (hard-coded); tetcast's scene has none. ZSweep composites every "
-        "fragment."
-        if mapper != "zsweep"
-        else "Early termination: ZSweep composites every fragment, as tetcast's scene does.",
-        "8-bit conversion: VTK truncates 255 c clamped to [0, 255] inside the mapper (a NaN "
-        "becomes "
-        "0), like tetcast's truncation; the float image here is "
-        + (
-            "the mapper's own rays re-cast with its iterator and integrator, before that clamp."
-            if image_source == "rays"
-            else "the window read back: VTK's 8-bit ray image drawn as a linearly filtered "
-            "texture, "
-            "which blends neighbouring rays by up to half a pixel towards the borders (exact only "
-            "at the centre column and row)."
-        ),
-        "Compositing: VTK composites front to back (acc += (1 - acc_alpha) segment), the same "
-        "result as tetcast's back-to-front over operator up to float rounding.",
-        "Ray positions: VTK's rays of the Bunyk mapper pass through pixel corners of its own "
-        "image space; the camera is set so that they fall on x, y = 2i/(N-1) - 1 as in tetcast, "
-        "to float rounding of VTK's projection.",
-        "Degenerate faces: VTK's Bunyk traversal can return NaN scalars and wrong lengths for rays "
-        "that graze faces seen edge-on; tetcast's scene handles them its own way.",
+        f"ramp of width {BAND_EDGE_WIDTH:g} in s' ending at 64k/255 rather than a jump between "
+        "two entries of a 256-entry table read at floor(255 s').",
+        "Pixel positions: VTK puts column x of its image (a Bunyk ray, a ZSweep pixel) at "
+        "device coordinate 2x/N - 1; the parallel scale N/(N-1) and the focal point moved by "
+        "1/(N-1) put them on x, y = 2i/(N-1) - 1 as in tetcast, up to the float rounding of "
+        "VTK's projection.",
+        "Compositing: VTK composites front to back (acc += (1 - acc_alpha) segment), "
+        "algebraically the same as the scene's back-to-front over operator; the sums differ by "
+        "float rounding.",
+        "8-bit conversion: VTK truncates 255 c clamped to [0, 255] in the mapper, as the scene "
+        "does; a NaN channel becomes 0 there and a ray with NaN opacity is left empty.",
+        "Scalars and coordinates: the runner normalises them in double precision before VTK "
+        "sees them; tetcast's scene computes in float.",
     ]
-    if mapper == "bunyk-preint" or mapper == "zsweep":
+    if zsweep:
         out += [
-            "Integration: VTK's vtkUnstructuredGridPreIntegration looks up a 128 x 128 x 256 table "
-            "(scalar front, scalar back, length) with nearest entries, lengths scaled to the "
-            "largest cell bounding-box diagonal; tetcast's scene uses a 512 x 512 Psi table of "
-            "partial pre-integration with exact colours per segment.",
-            "Pre-integration table: VTK fills it incrementally (longer lengths composited from "
-            "shorter ones) with its partial pre-integration integrator, an approximation of the "
-            "exact integral.",
+            "Early termination: none, as in the scene.",
+            "Image: VTK's ZSweep keeps its float image to itself, so the image here is the window "
+            "read back: VTK's 8-bit ray image drawn as a linearly filtered texture whose texel "
+            "mapping blends neighbouring rays by up to half a pixel towards the borders.",
+            "Geometry: ZSweep truncates every projected vertex to a whole pixel of its image "
+            "before it scan-converts the faces, so the mesh moves by up to one pixel, and the "
+            "depths it interpolates across a face follow the moved vertices; "
+            "on a homogeneous slab of six tets its opacity was up to 91% too low over half the "
+            "tets.",
+            "Threads: ZSweep is single-threaded.",
+        ]
+    else:
+        out += [
+            "Early termination: VTK's Bunyk mapper stops a ray once its opacity reaches 0.99 at "
+            "the end of a batch of intersections (hard-coded, no switch); the scene has none.",
+            "Image: " + (
+                "the float image here re-casts the mapper's rays with its own iterator and "
+                "integrator after the timed frames, before VTK's 8-bit clamp; "
+                "window_check_max_levels is how far the window VTK drew is from those rays "
+                "converted and filtered as VTK displays them."
+                if image_source == "rays"
+                else "the window read back (8 bits, linearly filtered texture)."
+            ),
+            "Degenerate faces: VTK's Bunyk traversal returns NaN scalars or lengths for rays "
+            "lying in a face seen edge-on (nan_rays counts them), such as rays along a planar "
+            "side of the mesh at x = -1 or +1.",
+        ]
+    if mapper in ("bunyk-preint", "zsweep"):
+        out += [
+            "Integration: vtkUnstructuredGridPreIntegration reads a 128 x 128 x 256 table (front "
+            "scalar, back scalar, length) at its nearest entry; lengths are scaled to the longest "
+            "cell bounding-box diagonal and scalars to 127 steps, so band edges move to the "
+            "nearest of those steps (up to 1/254 in s'); the scene reads a 512 x 512 Psi table "
+            "with the exact colours at the segment's ends.",
+            "Pre-integration table: VTK fills its length axis incrementally (a longer segment "
+            "composited from shorter ones, computed by its partial pre-integration integrator), "
+            "which approximates the integral: a homogeneous slab's opacity came out up to 4% "
+            "off.",
+            "NaN: the table lookup clamps its indices, so a NaN scalar or length gives a finite "
+            "colour, not NaN.",
         ]
     if mapper == "bunyk-linear":
         out += [
-            "Integration: VTK's linear ray integrator uses the exact Psi (through Dawson's "
-            "integral) instead of a 512 x 512 table, and splits each segment at every "
-            "transfer-function node it crosses, so a band edge inside a tet changes colour there; "
-            "tetcast's scene interpolates between the colours at the segment's ends."
-        ]
-    if mapper == "zsweep":
-        out += [
-            "ZSweep rasterises faces onto pixels with its own scan conversion, single-threaded; "
-            "pixels whose centre lies on a face's edge can be taken or left differently from "
-            "tetcast's ray-face tests.",
+            "Integration: VTK's linear ray integrator computes Psi exactly (through Dawson's "
+            "integral) instead of reading a 512 x 512 table, and splits every segment at each "
+            "transfer-function node it crosses, so a band edge inside a tet changes the colour "
+            "there; the scene interpolates between the colours at the segment's two ends.",
         ]
     return out
 
@@ -419,8 +445,11 @@ def cast_rays(vtk, mapper, integrator, scalars, size: int):
     """VTK's per-pixel loop of vtkUnstructuredGridVolumeRayCastMapper, run with the mapper's own ray
     iterator and integrator after a frame: the float RGBA of every ray before VTK's 8-bit clamp,
     with the same stop at opacity 0.99. Returns an (N, N, 4) float32 array in VTK's bottom-up row
-    order."""
+    order (a ray whose opacity is NaN keeps NaN here; the mapper stores it as empty) and the
+    number of rays whose traversal returned a NaN scalar or length, which the pre-integration
+    table's clamped lookup hides."""
     import numpy as np
+    from vtkmodules.util import numpy_support as ns
 
     iterator = mapper.GetRayCastFunction().NewIterator()
     if iterator is None:
@@ -429,21 +458,47 @@ def cast_rays(vtk, mapper, integrator, scalars, size: int):
     near = vtk.vtkDataArray.CreateDataArray(scalars.GetDataType())
     far = vtk.vtkDataArray.CreateDataArray(scalars.GetDataType())
     image = np.zeros((size, size, 4), dtype=np.float32)
+    nan_rays = 0
     for y in range(size):
         for x in range(size):
             iterator.SetBounds(0.0, 1.0)
             iterator.Initialize(x, y)
             colour = [0.0, 0.0, 0.0, 0.0]
+            bad = False
             while True:
                 n = iterator.GetNextIntersections(None, lengths, scalars, near, far)
                 if n < 1:
                     break
+                if not bad:
+                    # the arrays are resized by each call, so their views are made anew
+                    total = ns.vtk_to_numpy(lengths).sum()
+                    total += ns.vtk_to_numpy(near).sum() + ns.vtk_to_numpy(far).sum()
+                    bad = bool(np.isnan(total))
                 integrator.Integrate(lengths, near, far, colour)
                 if not colour[3] < 0.99:
                     break
+            nan_rays += bad
             if colour[3] > 0.0 or math.isnan(colour[3]):
                 image[y, x] = colour
-    return image
+    return image, nan_rays
+
+
+def display_filter(image8):
+    """What VTK's ray-cast image display makes of a ray image of the window's size: a texture read
+    with linear filtering whose first and last texel centres fall on the viewport's edges, so
+    window pixel k samples texel position (k + 1/2)(N - 1)/N. Bottom-up (N, N, C) in, same out, as
+    floats in the input's units."""
+    import numpy as np
+
+    n = image8.shape[0]
+    t = (np.arange(n) + 0.5) * (n - 1) / n
+    lo = np.floor(t).astype(int)
+    hi = np.minimum(lo + 1, n - 1)
+    w = (t - lo)[:, None, None]
+    img = image8.astype(np.float64)
+    rows = img[lo] * (1 - w) + img[hi] * w
+    w = (t - lo)[None, :, None]
+    return rows[:, lo] * (1 - w) + rows[:, hi] * w
 
 
 def read_window(vtk, window, size: int):
@@ -455,6 +510,7 @@ def read_window(vtk, window, size: int):
     grab.SetInput(window)
     grab.SetInputBufferTypeToRGBA()
     grab.ReadFrontBufferOff()
+    grab.ShouldRerenderOff()  # read the last timed frame; a new one would cost a frame's time
     grab.Update()
     img = grab.GetOutput()
     nx, ny, _ = img.GetDimensions()
@@ -566,8 +622,16 @@ def main(argv: list[str] | None = None) -> int:
         nan_pixels = None
     else:
         image_source = "rays"
-        image = cast_rays(vtk, mapper, integrator, grid.GetPointData().GetScalars(), args.size)
+        image, nan_rays = cast_rays(
+            vtk, mapper, integrator, grid.GetPointData().GetScalars(), args.size
+        )
         nan_pixels = int(np.count_nonzero(np.isnan(image).any(axis=2)))
+        # The re-cast rays, converted to 8 bits and filtered as VTK displays them, must give the
+        # window that VTK drew: the largest difference, in 8-bit levels, proves the float image
+        # is VTK's own (a level or so is the filter's rounding).
+        shown = read_window(vtk, window, args.size) * 255.0
+        rays8 = np.dstack([to_8bit(image[..., :3]), to_8bit(image[..., 3:])])
+        window_check = float(np.abs(display_filter(rays8) - shown).max())
     image = np.flipud(image)  # VTK's rows go bottom-up; output row 0 is y = -1
     covered = int(np.count_nonzero(np.nan_to_num(image[..., 3]) > 0))
     clamped = np.clip(np.nan_to_num(image, nan=0.0), 0.0, 1.0).astype(np.float32)
@@ -601,6 +665,8 @@ def main(argv: list[str] | None = None) -> int:
         "image_source": image_source,
         "covered_pixels": covered,
         "nan_pixels": nan_pixels,
+        "nan_rays": None if args.mapper == "zsweep" else nan_rays,
+        "window_check_max_levels": None if args.mapper == "zsweep" else window_check,
         "opengl_window": window.GetClassName(),
         "differences": differences(args.mapper, image_source),
     }

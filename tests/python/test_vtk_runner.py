@@ -257,7 +257,30 @@ def test_homogeneous_slab_opacity(slab_renders, mapper, rel):
     # constant scalar 0.5 normalises to 0: the red band, colour premultiplied by opacity
     assert inside[..., 0] == pytest.approx(inside[..., 3], abs=1e-6)
     assert np.all(inside[..., 1:3] == 0.0)
-    assert result["nan_pixels"] == 0
+    assert result["nan_pixels"] == 0 and result["nan_rays"] == 0
+    assert result["window_check_max_levels"] <= 1.5
+
+
+def test_rays_along_a_side_face_are_counted(vtk_available, tmp_path, monkeypatch):
+    # A box spanning x in [-1, 1]: the rays of columns 0 and 32 lie in its side faces, where VTK's
+    # Bunyk traversal returns NaN. The linear integrator turns that into a NaN colour (the mapper
+    # leaves the pixel empty); the pre-integration table's clamped lookup hides it.
+    # Its height 0.87 keeps every pixel centre off the one face parallel to the rays inside.
+    points, tets = box_mesh((-1.0, grid_x(3.5), -0.3), (1.0, grid_x(3.5) + 0.87, 0.3))
+    mesh = write_vtk(tmp_path / "wide.vtk", points, tets)
+    rows = slice(4, 18)  # y from index 3.5 to 17.42
+    for mapper in ("bunyk-linear", "bunyk-preint"):
+        out, image = tmp_path / f"{mapper}.json", tmp_path / f"{mapper}.npy"
+        args = ["--mesh", mesh, "--mapper", mapper, "--size", N, "--frames", 1]
+        assert run_main([*args, "--out", out, "--image", image], monkeypatch) == 0
+        result, img = json.loads(out.read_text()), np.load(image)
+        assert result["nan_rays"] >= 2 * 14
+        assert np.all(img[rows, 1:32, 3] > 0)
+        if mapper == "bunyk-linear":
+            assert result["nan_pixels"] >= 2 * 14
+            assert np.all(img[rows, 0, 3] == 0) and np.all(img[rows, 32, 3] == 0)
+        else:
+            assert result["nan_pixels"] == 0
 
 
 def test_zsweep_slab_opacity_upper_bound(slab_renders):
