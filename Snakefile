@@ -38,6 +38,7 @@ include: "rules/analysis.smk"
 include: "rules/accuracy.smk"
 include: "rules/stability.smk"
 include: "rules/performance.smk"
+include: "rules/peers.smk"
 include: "rules/paper.smk"
 
 

@@ -26,3 +26,12 @@ analysis:
   synthetic_rows: true
 tables: [table_7_2, table_7_3, table_7_4, table_7_5, table_8_1, table_8_2, table_8_3, evf_vs_teste, papi, claims]
 figures: [fig_7_1, fig_8_1, fig_8_3, fig_8_6, fig_time]
+# The peers stage end to end on a tiny mesh. CI has neither the authors' source nor the vtk wheel, so
+# their rows are marked with the reason: the path a user without them takes (not an error here).
+peers:
+  datasets: [synth-delaunay]
+  sizes: [32]
+  threads: [1]
+  renderers: [evfray-fast, evfray]
+  rounds: 2
+  strict: false

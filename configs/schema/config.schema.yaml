@@ -396,6 +396,82 @@ properties:
             type: object
             additionalProperties: {type: number, exclusiveMinimum: 0}
         default: {}
+  peers:
+    description: >
+      stage "peers" (analysis/peers/, `make peers`): the authors' EVF-Ray code and VTK's mappers timed beside
+      tetcast's renderers in the same jobs, round after round, on the same scene, images compared, into
+      tables/peers.{csv,md,tex} and figures/peers.{pdf,png}; a peer that is absent is skipped with a notice
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      datasets:
+        description: datasets (or synth-NAME meshes) to measure; empty leaves the stage out
+        type: array
+        uniqueItems: true
+        items: {type: string, pattern: "^[a-z][a-z0-9-]*$"}
+        default: []
+      sizes:
+        type: array
+        uniqueItems: true
+        items: {type: integer, minimum: 2, maximum: 16384}
+        default: []
+      threads:
+        type: array
+        uniqueItems: true
+        items: {type: integer, minimum: 1, maximum: 1024}
+        default: [1]
+      renderers:
+        description: tetcast's renderers timed beside the peers (every peer row pairs with every renderer)
+        type: array
+        uniqueItems: true
+        items: {$ref: "#/$defs/algorithm"}
+        default: [evfray-fast, evfray]
+      rounds: {type: integer, minimum: 1, default: 5, description: "alternating rounds; a ratio is the median of the per-round ratios"}
+      scene: {type: string, minLength: 1, default: peer-vfray}
+      time_limit_s: {type: number, exclusiveMinimum: 0, default: 900, description: "wall seconds for one run of one participant"}
+      strict: {type: boolean, description: "an unavailable peer is an error (default: the config's strict)"}
+      authors:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          enabled: {type: boolean, default: true}
+          source:
+            description: >
+              a checkout or bare git mirror of the authors' public code at the pinned commit (else the environment
+              variable PEERS_AUTHORS_SOURCE, else a clone where the network allows)
+            type: [string, "null"]
+            default: null
+          step_cap: {type: integer, minimum: 0, default: 0, description: "steps a ray may take in the authors' code (0: no cap, as in timed builds)"}
+      vtk:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          enabled: {type: boolean, default: true}
+          mappers:
+            type: array
+            uniqueItems: true
+            items: {enum: [bunyk-preint, bunyk-linear, zsweep]}
+            default: [bunyk-preint, bunyk-linear, zsweep]
+          frames: {type: integer, minimum: 1, default: 3, description: "frames per round: the first (VTK builds its structures) and the later ones (median)"}
+          sizes:
+            description: "per mapper, the only sizes it runs at (default: every size of the stage)"
+            type: object
+            additionalProperties: {type: array, items: {type: integer, minimum: 2}}
+            default: {}
+          threads:
+            description: "per mapper, the only thread counts it runs at (VTK's ZSweep is single-threaded)"
+            type: object
+            additionalProperties: {type: array, items: {type: integer, minimum: 1}}
+            default: {}
+      zsweep_orig:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          source: {type: [string, "null"], default: null, description: "a checkout of the original ZSweep research code"}
 
 $defs:
   algorithm:

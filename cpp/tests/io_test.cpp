@@ -74,6 +74,21 @@ TEST(RoundTrip, OffGivesBackIdenticalMesh) {
   }
 }
 
+// The VTK writer feeds VTK-based peers; its output must read back bit for bit, here and in VTK
+// (tests/python/test_peers_vtk.py reads it with VTK's own reader where the wheel is installed).
+TEST(RoundTrip, VtkLegacyGivesBackIdenticalMesh) {
+  TempDir dir;
+  for (const Mesh& m : RoundTripMeshes()) {
+    SCOPED_TRACE(m.source);
+    const std::string path = dir.File("m.vtk");
+    SaveMesh(m, path);
+    const Mesh back = ReadVtkLegacy(path);
+    ExpectSameMesh(back, m);
+    // Array names are single tokens in the format.
+    EXPECT_EQ(back.scalar_name.find(' '), std::string::npos) << back.scalar_name;
+  }
+}
+
 TEST(RoundTrip, BinaryMeshGivesBackIdenticalMesh) {
   TempDir dir;
   for (const Mesh& m : RoundTripMeshes()) {

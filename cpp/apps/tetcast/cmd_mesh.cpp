@@ -89,7 +89,7 @@ void AddMeshCommand(CLI::App& app, Action& action) {
     static LoadOptions opts;
     static bool split_hexes = false;
     c->add_option("input", in, "Input mesh (.off, .vtk, .tcm)")->required();
-    c->add_option("-o,--output", out, "Output mesh (.off or .tcm)")->required();
+    c->add_option("-o,--output", out, "Output mesh (.off, .tcm, or .vtk: legacy ASCII, as VTK reads it)")->required();
     c->add_option("--scalar", opts.scalar, "VTK point array to use as the scalar");
     c->add_flag("--split-hexes", split_hexes,
                 "Split every hexahedron into 12 tets around its centre (for the tets-only renderers; "

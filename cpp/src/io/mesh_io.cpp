@@ -57,7 +57,8 @@ void SaveMesh(const Mesh& mesh, const std::string& path) {
   const std::string ext = LowerExtension(path);
   if (ext == "off") return WriteOff(mesh, path);
   if (ext == "tcm") return WriteBinaryMesh(mesh, path);
-  throw InputError(path, "", "unknown output format (use .off or .tcm)");
+  if (ext == "vtk") return WriteVtkLegacy(mesh, path);
+  throw InputError(path, "", "unknown output format (use .off, .tcm or .vtk)");
 }
 
 }  // namespace tetcast

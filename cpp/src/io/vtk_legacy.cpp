@@ -4,6 +4,7 @@
 #include <cctype>
 #include <limits>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "io/file_bytes.h"
 #include "io/text_scanner.h"
@@ -305,6 +306,30 @@ Mesh ParseVtkLegacy(const std::string& text, const std::string& name, const std:
 
 Mesh ReadVtkLegacy(const std::string& path, const std::string& scalar_name) {
   return ParseVtkLegacy(ReadFileBytes(path), path, scalar_name);
+}
+
+void WriteVtkLegacy(const Mesh& mesh, const std::string& path) {
+  if (mesh.scalars.size() != mesh.points.size())
+    throw InputError(path, "", "cannot write a mesh with " + std::to_string(mesh.points.size()) +
+                                   " vertices but " + std::to_string(mesh.scalars.size()) + " scalars");
+  // VTK array names are single tokens.
+  std::string name = mesh.scalar_name.empty() ? "scalar" : mesh.scalar_name;
+  std::replace_if(name.begin(), name.end(), [](unsigned char c) { return std::isspace(c) != 0; }, '_');
+  const std::size_t tets = mesh.tets.size(), hexes = mesh.hexes.size();
+  WriteFileAtomically(path, [&](std::FILE* f) {
+    std::fprintf(f, "# vtk DataFile Version 4.2\n%s\nASCII\nDATASET UNSTRUCTURED_GRID\n", "tetcast mesh");
+    std::fprintf(f, "POINTS %zu double\n", mesh.points.size());
+    for (const Vec3& p : mesh.points) std::fprintf(f, "%.17g %.17g %.17g\n", p.x, p.y, p.z);
+    std::fprintf(f, "CELLS %zu %zu\n", tets + hexes, tets * 5 + hexes * 9);
+    for (const Tet& t : mesh.tets) std::fprintf(f, "4 %u %u %u %u\n", t[0], t[1], t[2], t[3]);
+    for (const Hex& h : mesh.hexes)
+      std::fprintf(f, "8 %u %u %u %u %u %u %u %u\n", h[0], h[1], h[2], h[3], h[4], h[5], h[6], h[7]);
+    std::fprintf(f, "CELL_TYPES %zu\n", tets + hexes);
+    for (std::size_t i = 0; i < tets; ++i) std::fputs("10\n", f);
+    for (std::size_t i = 0; i < hexes; ++i) std::fputs("12\n", f);
+    std::fprintf(f, "POINT_DATA %zu\nSCALARS %s double 1\nLOOKUP_TABLE default\n", mesh.points.size(), name.c_str());
+    for (double s : mesh.scalars) std::fprintf(f, "%.17g\n", s);
+  });
 }
 
 }  // namespace tetcast

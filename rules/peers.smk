@@ -1,0 +1,114 @@
+# Stage "peers" (`make peers`; configs/performance.yaml and configs/thesis.yaml): the authors' EVF-Ray
+# code and VTK's unstructured-grid mappers, built or installed here and timed beside tetcast's
+# renderers in the same jobs, round after round, on the same scene, with the images compared.
+# A peer whose source or package is absent is skipped with a notice and its rows say why (an error
+# with `strict: true`). Outputs and jobs: analysis/peers/ (stage.py names every file).
+# Timing jobs hold the whole host (threads: workflow.cores) so that no two measure at once.
+
+import os
+
+from analysis.peers import authors, rounds, stage, table
+from analysis.peers import settings as peer_settings
+
+PEERS = peer_settings.parse(config.get("peers"), strict=S.strict)
+PEER_AVAILABLE = set(CTX.plan.available)
+
+register_targets(lambda: stage.targets(PEERS, S.results, PEER_AVAILABLE))
+
+
+rule peers_build_authors:
+    output:
+        stage.build_status_path(S.results, "{peer_size}"),
+    wildcard_constraints:
+        peer_size=r"\d+",
+    params:
+        # A change of source (config or environment) rebuilds; so does a change of the edits.
+        source=lambda w: str(authors.source_from(PEERS.authors.source)),
+        edits=authors.edits_digest(),
+        step_cap=PEERS.authors.step_cap,
+    log:
+        S.log("peers", "peers_build_authors", "{peer_size}"),
+    run:
+        rounds.build_authors(PEERS, int(wildcards.peer_size), os.path.join(S.repo, "build-peers", "authors"),
+                             os.path.join(S.repo, "build-peers", "authors-source"), output[0], log[0])
+
+
+rule peers_inputs:
+    input:
+        tool=str(S.tetcast),
+        mesh=S.result("meshes", "{peer_dataset}.tcm"),
+    output:
+        multiext(os.path.join(stage.inputs_dir(S.results, "{peer_dataset}"), "{peer_dataset}"),
+                 ".off", ".con", ".extf", ".tf", ".lmt", ".vtk"),
+    wildcard_constraints:
+        peer_dataset=name_pattern(PEERS.datasets),
+    log:
+        S.log("peers", "peers_inputs", "{peer_dataset}"),
+    run:
+        stage.write_inputs(input.tool, input.mesh, wildcards.peer_dataset,
+                           stage.inputs_dir(S.results, wildcards.peer_dataset), log[0])
+
+
+rule peers_reference:
+    input:
+        tool=str(S.tetcast),
+        mesh=S.result("meshes", "{peer_dataset}.tcm"),
+    output:
+        stage.reference_path(S.results, "{peer_dataset}", "{peer_size}"),
+    wildcard_constraints:
+        peer_dataset=name_pattern(PEERS.datasets),
+        peer_size=r"\d+",
+    threads: workflow.cores
+    log:
+        S.log("peers", "peers_reference", "{peer_dataset}-{peer_size}"),
+    run:
+        stage.render_reference(input.tool, input.mesh, PEERS.scene, int(wildcards.peer_size), threads, output[0],
+                               log[0])
+
+
+rule peers_time:
+    input:
+        tool=str(S.tetcast),
+        mesh=S.result("meshes", "{peer_dataset}.tcm"),
+        build=stage.build_status_path(S.results, "{peer_size}"),
+        inputs=multiext(os.path.join(stage.inputs_dir(S.results, "{peer_dataset}"), "{peer_dataset}"),
+                        ".off", ".con", ".extf", ".tf", ".lmt", ".vtk"),
+    output:
+        stage.time_path(S.results, "{peer_dataset}", "{peer_size}", "{peer_threads}"),
+    wildcard_constraints:
+        peer_dataset=name_pattern(PEERS.datasets),
+        peer_size=r"\d+",
+        peer_threads=r"\d+",
+    threads: workflow.cores
+    resources:
+        timing=1,
+    log:
+        S.log("peers", "peers_time", "{peer_dataset}-{peer_size}-t{peer_threads}"),
+    run:
+        job = rounds.JobInputs(dataset=wildcards.peer_dataset, size=int(wildcards.peer_size),
+                               threads=int(wildcards.peer_threads), tetcast=input.tool, mesh=input.mesh,
+                               authors_status=input.build,
+                               authors_inputs=stage.inputs_dir(S.results, wildcards.peer_dataset),
+                               vtk_mesh=stage.vtk_mesh_path(S.results, wildcards.peer_dataset))
+        rounds.run_job(PEERS, job, output[0], log[0])
+
+
+rule peers_table:
+    input:
+        time=stage.time_inputs(PEERS, S.results, PEER_AVAILABLE),
+        reference=list(stage.reference_inputs(PEERS, S.results, PEER_AVAILABLE).values()),
+    output:
+        csv=S.result("tables", "peers.csv"),
+        md=S.result("tables", "peers.md"),
+        tex=S.result("tables", "peers.tex"),
+        pdf=S.result("figures", "peers.pdf"),
+        png=S.result("figures", "peers.png"),
+    log:
+        S.log("peers", "peers_table", "peers"),
+    run:
+        df = table.build_table(input.time, stage.reference_inputs(PEERS, S.results, PEER_AVAILABLE), CTX.provenance,
+                               lambda d: stage.dataset_sha256(S.results, d))
+        table.write(df, output.csv[: -len(".csv")])
+        table.figure(df, output.pdf[: -len(".pdf")])
+        with open(log[0], "w", encoding="utf-8") as f:
+            f.write(df.to_string() + "\n")
