@@ -140,9 +140,24 @@ bench-compare:
 # time (tetcast-bench medians), tet steps/s, Callgrind Ir per step, bytes, ratios to evfray and to the
 # authors' code (configs/performance.yaml; long: see its budget note).
 .PHONY: performance
-performance: build
+performance: build bootstrap-peers
 	$(call say,performance: configs/performance.yaml into results/tables/performance.csv/.md/.tex)
 	$(SNAKEMAKE) --configfile configs/performance.yaml --cores $(JOBS) results/tables/performance.csv results/tables/performance_summary.csv
+
+# The peers beside tetcast in the same run (the "peers" stage of PEERS_CONFIG): the authors' EVF-Ray
+# code, from a checkout or mirror given as PEERS_AUTHORS_SOURCE=PATH (never part of this repository),
+# and VTK's mappers (the vtk wheel of requirements-peers.txt, with the off-screen OpenGL packages of
+# scripts/debian-packages-peers.txt, installed here). A peer that is absent is skipped with a notice.
+PEERS_CONFIG ?= configs/performance.yaml
+.PHONY: peers bootstrap-peers
+bootstrap-peers: bootstrap
+	$(call say,bootstrap-peers: the vtk wheel and off-screen OpenGL (requirements-peers.txt, scripts/debian-packages-peers.txt))
+	bash scripts/bootstrap.sh scripts/debian-packages-peers.txt
+	$(VENV)/bin/pip install --quiet -r requirements-peers.txt
+
+peers: build bootstrap-peers
+	$(call say,peers: the peers stage of $(PEERS_CONFIG) into results/tables/peers.csv/.md/.tex)
+	$(SNAKEMAKE) --configfile $(PEERS_CONFIG) --cores $(JOBS) results/tables/peers.csv
 
 # Lint, a dry run of every config and a real run of the CI config, each into an empty scratch results
 # directory (so that the whole job graph is checked, and results/ is left alone).
@@ -159,7 +174,7 @@ test-workflow:
 	$(SNAKEMAKE) --quiet rules --configfile configs/ci.yaml --config results_dir="$$scratch/ci" --cores $(JOBS); \
 	test -n "$$(ls "$$scratch"/ci/meshes/*.info.json)"; \
 	for f in tables/table_7_2.csv tables/table_8_2.csv tables/evf_vs_teste.csv tables/claims.csv \
-	         figures/fig_7_1.pdf figures/fig_8_1.png; do \
+	         tables/peers.csv figures/fig_7_1.pdf figures/fig_8_1.png figures/peers.png; do \
 	  test -s "$$scratch/ci/$$f" || { echo "test-workflow: the CI run made no $$f"; exit 1; }; \
 	done; \
 	printf '\n==> [%s] test-workflow: a finished run has nothing left to do\n' "$$(date +%T)"; \

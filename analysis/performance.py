@@ -1,4 +1,4 @@
-"""Stage "performance" (rules/performance.smk, `make performance`): issue 8's table. Every renderer on
+"""Stage "performance" (rules/performance.smk, `make performance`): every renderer on
 the authors' own scene (``--scene peer-vfray``), single and multi-thread:
 
 - frame time: one ``tetcast-bench`` process per (dataset, size) holding a case for every algorithm
@@ -11,8 +11,11 @@ the authors' own scene (``--scene peer-vfray``), single and multi-thread:
   (``--collect-atstart=no``; cpp/src/measure/callgrind_region.h), single thread, at one size;
 - bytes: the renderer's own structures at their peak (its memory ledger), against the bytes of the
   mesh (16 B a vertex, 16 B a tet), its connectivity (16 B a tet) and the float RGBA image;
-- ratios: to the faithful ``evfray`` in the same run, to the reference points of the issue (the
-  authors' EVF-Ray code, VTK's Bunyk; ../shared/docs/PEER_SCENES.md), and the thread speedup;
+- ratios: to the faithful ``evfray`` in the same run, the thread speedup, and to the peers (the
+  authors' EVF-Ray code, VTK's Bunyk with its default pre-integrated integrator) as the peers stage
+  measured them in the same config's run, peer and renderer timed in alternating rounds
+  (``vs_authors``, ``vs_vtk_bunyk``: the median of the per-round ratios, from tables/peers.csv;
+  analysis/peers/table.py). No ratio divides by a time measured in another run;
 - instructions against a reference code's (``ir_vs_<peer>``: its instructions per tet step over
   ours, above 1 when tetcast executes fewer). Unlike a ratio of times to a fixed reference time, it
   does not move with the load of a shared machine. Ours are counted at ``callgrind_size``, the
@@ -47,7 +50,7 @@ from analysis import callgrind, tables
 from analysis.atomic import write_text
 from analysis.provenance import Provenance
 
-# Bytes per item of the memory yardstick "mesh + connectivity + image" (issue 8).
+# Bytes per item of the memory yardstick "mesh + connectivity + image".
 VERTEX_BYTES = 16  # x, y, z, scalar in float
 TET_BYTES = 16  # four vertex ids
 CONNECTIVITY_BYTES = 16  # four neighbours
@@ -73,9 +76,6 @@ class PerformanceSettings:
     scene: str = "peer-vfray"
     binary: str = "build/bin/tetcast-bench"  # relative to the repository
     callgrind_size: int = 256
-    # Reference frame times (seconds, single thread unless the key says otherwise):
-    # {peer: {dataset: {size: seconds}}}.
-    reference: Mapping[str, Mapping[str, Mapping[int, float]]] = field(default_factory=dict)
     # Reference instructions per tet step (Callgrind, single thread): {peer: {dataset: {size: Ir/step}}}.
     reference_ir: Mapping[str, Mapping[str, Mapping[int, float]]] = field(default_factory=dict)
 
@@ -100,7 +100,6 @@ def parse_settings(section: Mapping[str, Any] | None) -> PerformanceSettings:
         scene=str(s.get("scene", "peer-vfray")),
         binary=str(s.get("binary", "build/bin/tetcast-bench")),
         callgrind_size=int(s.get("callgrind_size", 256)),
-        reference=by_peer("reference"),
         reference_ir=by_peer("reference_ir_per_step"),
     )
 
@@ -257,10 +256,28 @@ def bench_provenance(ctx: Mapping[str, Any]) -> dict[str, str]:
     return {k: str(ctx[k]) for k in BENCH_PROVENANCE if ctx.get(k) not in (None, "")}
 
 
+# The peers table's rows that give the performance table its peer columns: (column, peer).
+PEER_COLUMNS = (("vs_authors", "authors"), ("vs_vtk_bunyk", "vtk-bunyk-preint"))
+
+
+def peer_ratios(peers_csv: str | None) -> dict[tuple[str, int, int, str, str], dict[str, Any]]:
+    """(dataset, size, threads, renderer, peer) -> the peers table's row (its ratio_median is the
+    peer's time over the renderer's, measured in the same rounds); empty without a peers table."""
+    if not peers_csv or not os.path.exists(peers_csv):
+        return {}
+    df = pd.read_csv(peers_csv)
+    out = {}
+    for r in df.to_dict("records"):
+        out[(str(r["dataset"]), int(r["size"]), int(r["threads"]), str(r["renderer"]), str(r["peer"]))] = r
+    return out
+
+
 def build_table(p: PerformanceSettings, time_files: Sequence[str], ir_files: Sequence[str],
-                provenance_of: Callable[[str], Provenance]) -> pd.DataFrame:
+                provenance_of: Callable[[str], Provenance], peers_csv: str | None = None) -> pd.DataFrame:
     """``provenance_of(dataset_sha256)`` gives the provenance of a row; the git commit, tree state and
-    date that the benchmark binary put in its JSON context replace the checkout's."""
+    date that the benchmark binary put in its JSON context replace the checkout's. ``peers_csv``:
+    the peers stage's table of the same run, for the columns against the peers."""
+    peers = peer_ratios(peers_csv)
     ir: dict[tuple[str, str], dict[str, Any]] = {}
     for f in ir_files:
         r = json.loads(Path(f).read_text(encoding="utf-8"))
@@ -315,9 +332,12 @@ def build_table(p: PerformanceSettings, time_files: Sequence[str], ir_files: Seq
         t, split = r.get("frame_s"), r["work_split"]
         r["vs_evfray"] = ratio(time_of.get((r["dataset"], r["size"], r["threads"], "evfray", split)), t)
         r["speedup"] = ratio(time_of.get((r["dataset"], r["size"], 1, r["algorithm"], FACES)), t)
-        for peer, col in (("authors", "vs_authors"), ("vtk_bunyk", "vs_vtk_bunyk")):
-            ref = p.reference.get(peer, {}).get(r["dataset"], {}).get(r["size"])
-            r[col] = ratio(ref, t) if r["threads"] == 1 else None
+        for col, peer in PEER_COLUMNS:
+            pr = peers.get((r["dataset"], int(r["size"]), int(r["threads"]), r["algorithm"], peer), {})
+            v = pr.get("ratio_median")
+            r[col] = float(v) if split == FACES and v is not None and not pd.isna(v) else None
+            if col == "vs_authors":
+                r["authors_s"] = pr.get("peer_frame_s") if split == FACES else None
         for peer, by_ds in p.reference_ir.items():
             ref = by_ds.get(r["dataset"], {}).get(r["size"])
             r[f"ir_vs_{peer}"] = ratio(ref, r.get("ir_per_step")) if r["threads"] == 1 else None
@@ -334,7 +354,7 @@ def build_table(p: PerformanceSettings, time_files: Sequence[str], ir_files: Seq
     return df.sort_values(["dataset", "size", "threads", "algorithm", "work_split"]).reset_index(drop=True)
 
 
-# The paper's view: the faithful and the tuned EVF-Ray against the reference points of issue 8.
+# The paper's view: the faithful and the tuned EVF-Ray against the authors' code.
 SUMMARY_FAITHFUL, SUMMARY_TUNED = "evfray", "evfray-fast"
 
 
@@ -360,7 +380,7 @@ def summary_table(p: PerformanceSettings, df: pd.DataFrame) -> pd.DataFrame:
         f, t = SUMMARY_FAITHFUL, SUMMARY_TUNED
         rows.append({
             "dataset": dataset, "size": int(size),
-            "authors_s": p.reference.get("authors", {}).get(dataset, {}).get(int(size)),
+            "authors_s": cell(g, f, 1, "authors_s"),
             f"{f}_s": cell(g, f, 1, "frame_s"), f"{f}_vs_authors": cell(g, f, 1, "vs_authors"),
             f"{f}_vs_vtk_bunyk": cell(g, f, 1, "vs_vtk_bunyk"),
             f"{t}_s": cell(g, t, 1, "frame_s"), f"{t}_vs_authors": cell(g, t, 1, "vs_authors"),
@@ -386,10 +406,10 @@ def write_performance_table(df: pd.DataFrame, stem: str) -> None:
 
 
 def make_table(p: PerformanceSettings, time_files: Sequence[str], ir_files: Sequence[str], provenance: Any,
-               csv: str, log: str) -> None:
+               csv: str, log: str, peers_csv: str | None = None) -> None:
     """The performance_table job: build the table, write its CSV/Markdown/LaTeX (stem of `csv`) and
     log the whole table."""
-    df = build_table(p, list(time_files), list(ir_files), provenance)
+    df = build_table(p, list(time_files), list(ir_files), provenance, peers_csv)
     write_performance_table(df, csv[: -len(".csv")])
     summary = summary_table(p, df)
     tables.write_table(summary, os.path.join(os.path.dirname(csv), "performance_summary"),

@@ -1,4 +1,4 @@
-# `make performance` (issue 8): every renderer on the authors' own scene (configs/scenes/peer-vfray.yaml),
+# `make performance`: every renderer on the authors' own scene (configs/scenes/peer-vfray.yaml),
 # single thread and two threads (the VF family with both work splits), at 512 and 1024, on the three
 # datasets the authors timed. Frame time is the median of interleaved repetitions of one tetcast-bench
 # process per (dataset, size) holding every (renderer, threads, split) case, so speedups come from one run;
@@ -28,12 +28,26 @@ performance:
   repetitions: 3
   scene: peer-vfray
   callgrind_size: 256
-  # Reference frame times in seconds, single thread (../shared/docs/PEER_SCENES.md).
-  reference:
-    authors: {blunt: {512: 0.46, 1024: 1.77}, post: {512: 1.37, 1024: 4.76}, spx2: {512: 1.10, 1024: 3.72}}
-    vtk_bunyk: {blunt: {512: 2.13, 1024: 8.56}, post: {512: 2.68, 1024: 9.70}}
   # The authors' ray-cast kernel under Callgrind (../shared/docs/PEER_SCENES.md): 5.94 G instructions
   # for 12,495,848 tet steps on spx2 at 512. The table's ir_vs_authors is this over ours, a ratio that
   # does not move with the machine's load as the ratios of times do.
   reference_ir_per_step:
     authors: {spx2: {512: 475.4}}
+# The peers (`make peers`, rules/peers.smk): the authors' EVF-Ray code (from PEERS_AUTHORS_SOURCE or
+# peers.authors.source) and VTK's mappers (the vtk wheel, `make peers` installs it), timed in the same
+# jobs as tetcast's renderers, round after round; the table above takes its vs_authors and
+# vs_vtk_bunyk from here. The authors' code is single-threaded: its two-thread rows compare it with
+# tetcast's two-thread wall time. VTK's ZSweep (one thread, a minute a frame on post at 512) runs
+# at 512 only; a peer that is absent is skipped with a notice and its rows say why.
+# Budget: about an hour on an idle 2-core machine (VTK's frames dominate).
+peers:
+  datasets: [blunt, post, spx2]
+  sizes: [512, 1024]
+  threads: [1, 2]
+  renderers: [evfray-fast, evfray, bunyk, zsweep]
+  rounds: 5
+  vtk:
+    mappers: [bunyk-preint, bunyk-linear, zsweep]
+    frames: 2
+    sizes: {zsweep: [512]}
+    threads: {zsweep: [1]}

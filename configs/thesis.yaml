@@ -36,3 +36,17 @@ figures: [fig_7_1, fig_7_2, fig_8_1, fig_8_2, fig_8_3, fig_8_4, fig_8_5, fig_8_6
 # The paper (rules/paper.smk) into paper/build/tetcast.pdf; needs TeX Live (make bootstrap-paper).
 paper:
   build: true
+# The peers beside tetcast (rules/peers.smk): the authors' EVF-Ray code (PEERS_AUTHORS_SOURCE) and VTK's
+# mappers (`make peers` installs the vtk wheel) on the datasets and sizes the authors timed, timed in
+# the same rounds as tetcast's renderers. The authors' code needs a step cap at 2048 (one spx2 ray
+# loops forever there), so it stops at 1024.
+peers:
+  datasets: [blunt, post, spx2]
+  sizes: [512, 1024]
+  threads: [1, 2]
+  renderers: [evfray-fast, evfray, vfray, bunyk, zsweep]
+  rounds: 5
+  vtk:
+    frames: 2
+    sizes: {zsweep: [512]}
+    threads: {zsweep: [1]}

@@ -1,7 +1,8 @@
 # Stage "performance" (`make performance`, configs/performance.yaml): every renderer on the authors'
 # scene, single and multi-thread: frame time (tetcast-bench, repetitions interleaved), tet steps per
-# second, Callgrind instructions per step, bytes, and the ratios to evfray, to the authors' code and
-# to one thread, into tables/performance.{csv,md,tex}. Outputs and jobs: analysis/performance.py.
+# second, Callgrind instructions per step, bytes, and the ratios to evfray, to one thread and (where
+# the config has a peers stage, rules/peers.smk) to the peers as that stage measured them in the same
+# run, into tables/performance.{csv,md,tex}. Outputs and jobs: analysis/performance.py.
 # Timing jobs hold the whole host (threads: workflow.cores) so that no two measure at once.
 
 import os
@@ -51,6 +52,8 @@ rule performance_table:
     input:
         time=performance.time_inputs(PERF, S.results),
         ir=performance.ir_inputs(PERF, S.results),
+        # The peers stage's table when the config has that stage (rules/peers.smk is included after this file).
+        peers=lambda w: [S.result("tables", "peers.csv")] if PEERS.enabled else [],
     output:
         csv=S.result("tables", "performance.csv"),
         md=S.result("tables", "performance.md"),
@@ -59,4 +62,5 @@ rule performance_table:
     log:
         S.log("performance", "performance_table", "performance"),
     run:
-        performance.make_table(PERF, input.time, input.ir, CTX.provenance, output.csv, log[0])
+        performance.make_table(PERF, input.time, input.ir, CTX.provenance, output.csv, log[0],
+                               input.peers[0] if input.peers else None)

@@ -342,7 +342,7 @@ properties:
     description: >
       stage "performance" (analysis/performance.py, `make performance`): every renderer on one scene,
       single and multi-thread: median frame time, tet steps per second, Callgrind instructions per step,
-      bytes, ratios to evfray and to reference times, into tables/performance.{csv,md,tex}
+      bytes, ratios to evfray and (from the peers stage of the same run) to the peers, into tables/performance.{csv,md,tex}
     type: object
     additionalProperties: false
     default: {}
@@ -378,15 +378,6 @@ properties:
       scene: {type: string, minLength: 1, default: peer-vfray}
       binary: {type: string, minLength: 1, default: build/bin/tetcast-bench, description: "relative to the repository"}
       callgrind_size: {type: integer, minimum: 1, maximum: 65536, default: 256}
-      reference:
-        description: "reference frame times in seconds, single thread: {peer: {dataset: {size: seconds}}}"
-        type: object
-        additionalProperties:
-          type: object
-          additionalProperties:
-            type: object
-            additionalProperties: {type: number, exclusiveMinimum: 0}
-        default: {}
       reference_ir_per_step:
         description: "reference codes' instructions per tet step (Callgrind, single thread): {peer: {dataset: {size: Ir per step}}}"
         type: object

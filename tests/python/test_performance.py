@@ -1,5 +1,6 @@
 """The performance stage's table (analysis/performance.py) from hand-made measurement files: medians
-over repetitions, steps per second, the ratios to evfray, to the reference times and to one thread,
+over repetitions, steps per second, the ratios to evfray, to the peers (from the peers table of the
+same run) and to one thread,
 the size ratio, the bytes yardstick, and missing measurements left empty with their reason."""
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from analysis.provenance import Provenance
 PROV = Provenance("c0ffee", "false", "test", "n/a", "gcc", "cpu", "2026-01-01T00:00:00Z")
 SETTINGS_SECTION = {
     "datasets": ["blunt"], "sizes": [512, 1024], "threads": [1, 2], "algorithms": ["evfray", "evfray-fast"],
-    "repetitions": 3, "reference": {"authors": {"blunt": {512: 0.46}}},
+    "repetitions": 3,
     "reference_ir_per_step": {"authors": {"blunt": {512: 940.0}}},
 }
 SETTINGS = performance.parse_settings(SETTINGS_SECTION)
@@ -61,7 +62,25 @@ def make_table(tmp_path: Path) -> pd.DataFrame:
                                                         "evfray@t2": [0.8, 0.8, 0.8]}, 4000),
     ]
     ir = [ir_json(tmp_path / "ir-evfray.json", "evfray", 470.0), ir_json(tmp_path / "ir-fast.json", "evfray-fast", None)]
-    return performance.build_table(SETTINGS, t, ir, lambda sha: PROV)
+    return performance.build_table(SETTINGS, t, ir, lambda sha: PROV, peers_csv(tmp_path))
+
+
+def peers_csv(tmp_path: Path) -> str:
+    """The peers stage's table of the same run: the authors' code against two renderers at 512 on one
+    thread (its ratios are medians of per-round ratios, so not the ratio of the two medians)."""
+    rows = [
+        {"dataset": "blunt", "size": 512, "threads": 1, "peer": "authors", "peer_frame_s": 0.46,
+         "renderer": "evfray-fast", "frame_s": 0.1, "ratio_median": 4.6},
+        {"dataset": "blunt", "size": 512, "threads": 1, "peer": "authors", "peer_frame_s": 0.46,
+         "renderer": "evfray", "frame_s": 0.5, "ratio_median": 0.92},
+        {"dataset": "blunt", "size": 512, "threads": 1, "peer": "vtk-bunyk-preint", "peer_frame_s": 2.0,
+         "renderer": "evfray", "frame_s": 0.5, "ratio_median": 4.1},
+        {"dataset": "blunt", "size": 512, "threads": 1, "peer": "vtk-bunyk-linear", "peer_frame_s": 3.0,
+         "renderer": "evfray", "frame_s": 0.5, "ratio_median": 6.0},
+    ]
+    path = tmp_path / "peers.csv"
+    pd.DataFrame(rows).to_csv(path, index=False)
+    return str(path)
 
 
 def row(df: pd.DataFrame, size: int, algo: str, threads: int) -> pd.Series:
@@ -79,7 +98,10 @@ def test_medians_rates_and_ratios(tmp_path: Path) -> None:
     assert fast.vs_evfray == pytest.approx(5.0)
     assert fast.vs_authors == pytest.approx(4.6)
     assert row(df, 512, "evfray-fast", 2).speedup == pytest.approx(2.0)
-    assert pd.isna(row(df, 512, "evfray-fast", 2).vs_authors)  # the reference times are single thread
+    assert pd.isna(row(df, 512, "evfray-fast", 2).vs_authors)  # the peers table has no two-thread row
+    # VTK's Bunyk is its default integrator (pre-integrated), not the linear one.
+    assert row(df, 512, "evfray", 1).vs_vtk_bunyk == pytest.approx(4.1)
+    assert pd.isna(row(df, 512, "evfray-fast", 1).vs_vtk_bunyk)
     assert row(df, 1024, "evfray", 1).time_over_smallest == pytest.approx(3.2)
     assert row(df, 512, "evfray", 1).ir_per_step == pytest.approx(470.0)
     # The authors' instructions per step over ours: where both are known, one thread.
@@ -178,7 +200,7 @@ def test_targets_only_when_configured() -> None:
     assert performance.targets(SETTINGS, "r")[0].endswith("tables/performance.csv")
 
 
-def test_summary_has_one_row_per_dataset_and_size_with_the_issue_ratios(tmp_path: Path) -> None:
+def test_summary_has_one_row_per_dataset_and_size_with_the_peer_ratios(tmp_path: Path) -> None:
     s = performance.summary_table(SETTINGS, make_table(tmp_path))
     assert list(zip(s.dataset, s["size"])) == [("blunt", 512), ("blunt", 1024)]
     r512 = s[s["size"] == 512].iloc[0]
@@ -189,7 +211,7 @@ def test_summary_has_one_row_per_dataset_and_size_with_the_issue_ratios(tmp_path
     assert r512["evfray-fast_msteps_per_s"] == pytest.approx(0.01)
     assert r512.evfray_ir_vs_authors == pytest.approx(2.0) and pd.isna(r512["evfray-fast_ir_vs_authors"])
     r1024 = s[s["size"] == 1024].iloc[0]
-    assert pd.isna(r1024.authors_s) and pd.isna(r1024.evfray_vs_authors)  # no reference time given
+    assert pd.isna(r1024.authors_s) and pd.isna(r1024.evfray_vs_authors)  # no peer measured at 1024
     assert pd.isna(r1024["evfray-fast_t2_s"])  # not measured: empty, not 0
 
 
