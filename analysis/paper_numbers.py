@@ -52,7 +52,8 @@ PAPER_TABLES = {
 # Tables of stages that run from a config of their own (`make performance`): shown when the results
 # directory has them, whatever the config of the paper's run (their rows carry their own provenance),
 # else a gap saying what makes them.
-OPTIONAL_TABLES = {"performance_summary": "run `make performance` (configs/performance.yaml)"}
+OPTIONAL_TABLES = {"performance_summary": "run `make performance` (configs/performance.yaml)",
+                   "peers": "run `make peers` (the peers stage of configs/performance.yaml)"}
 PAPER_FIGURES = {
     "fig_7_1": "Figure 7.1",
     "fig_7_2": "Figure 7.2",
@@ -257,6 +258,37 @@ def performance_numbers(tables_dir: Path) -> dict[str, Value]:
     return out
 
 
+# peers.<renderer>.vs_<peer>.min/.max: the peers table's same-run ratios (peer time over tetcast's,
+# median of the rounds) over its datasets and sizes, one thread.
+PEER_NUMBERS = (("evfray-fast", "authors"), ("evfray", "authors"), ("evfray-fast", "vtk-bunyk-preint"),
+                ("evfray", "vtk-bunyk-preint"), ("evfray-fast", "vtk-bunyk-linear"), ("evfray", "vtk-bunyk-linear"),
+                ("zsweep", "vtk-zsweep"), ("bunyk", "vtk-bunyk-linear"))
+
+
+def peer_numbers(tables_dir: Path) -> dict[str, Value]:
+    """``peers.<renderer>.vs_<peer>.{min,max}`` and the share of pixels within 2/255 of the authors'
+    image (``peers.<renderer>.authors_within2.{min,max}``, percent), one thread."""
+    path = tables_dir / "peers.csv"
+    rows = [r for r in _read_csv(path) if r.get("threads") == "1"] if path.is_file() else []
+    out: dict[str, Value] = {}
+    why = f"not in the results: {OPTIONAL_TABLES['peers']}" if not path.is_file() else None
+    for renderer, peer in PEER_NUMBERS:
+        sel = [r for r in rows if r.get("renderer") == renderer and r.get("peer") == peer]
+        keys = {f"peers.{renderer}.vs_{peer}": [_float(r.get("ratio_median")) for r in sel]}
+        if peer == "authors":
+            keys[f"peers.{renderer}.authors_within2"] = [
+                None if _float(r.get("share_within_2")) is None else 100 * _float(r.get("share_within_2")) for r in sel]
+        for key, raw in keys.items():
+            vals = [v for v in raw if v is not None]
+            for end, pick in (("min", min), ("max", max)):
+                if vals:
+                    out[f"{key}.{end}"] = _fmt(pick(vals), 2)
+                else:
+                    out[f"{key}.{end}"] = Missing(why or f"{peer} was not measured against {renderer} in this run "
+                                                  f"(tables/peers.csv says why)")
+    return out
+
+
 def mesh_numbers(meshes_dir: Path) -> dict[str, Value]:
     infos = sorted(meshes_dir.glob("*.info.json")) if meshes_dir.is_dir() else []
     if not infos:
@@ -284,6 +316,7 @@ def collect(results: Path, tables: Iterable[str], figures: Iterable[str]) -> tup
     numbers |= cache_numbers(results / "valgrind")
     numbers |= size_numbers(tables_dir, tables)
     numbers |= performance_numbers(tables_dir)
+    numbers |= peer_numbers(tables_dir)
     numbers["run.tables"] = str(len(tables))
     numbers["run.figures"] = str(len(figures))
 
