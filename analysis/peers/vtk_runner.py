@@ -80,8 +80,14 @@ TABLE_ENTRIES = 256
 BAND_COLOURS = ((1.0, 0.0, 0.0), (1.0, 1.0, 0.0), (0.0, 1.0, 1.0), (0.0, 0.0, 1.0))
 EXTINCTION = 0.2  # per L_max
 # VTK's colour functions are piecewise linear: a band edge is a ramp from the lower band's colour
-# at edge - BAND_EDGE_WIDTH to the upper band's at the edge (entry 64 starts at s' = 64/255).
-BAND_EDGE_WIDTH = 1e-6
+# at edge - BAND_EDGE_WIDTH to the upper band's at the edge (entry 64 starts at s' = 64/255). Not
+# narrower: VTK's linear integrator splits each segment at the ramp's ends and computes the Psi of
+# every piece in float as (1 - exp(-tau d)) / (tau d), which loses all its digits when the piece's
+# optical depth tau d nears 1e-7, and the colour of a piece whose two ends differ is then off by
+# up to |C_front - C_back|. On blunt at 512 against tetcast's peer-vfray image, pixels within
+# 2/255: 86.2% at 1e-6, 95.9% at 1e-5, 98.1% at 1e-4, 98.2% at 3e-4, 97.9% at 1e-3, 95.9% at 4e-3
+# (the ramp itself then shows).
+BAND_EDGE_WIDTH = 3e-4
 
 # Offscreen OpenGL windows to try, in order, when VTK_DEFAULT_OPENGL_WINDOW is not set: EGL with
 # Mesa's software renderer needs no X server and no GPU; OSMesa needs libOSMesa.
@@ -104,11 +110,11 @@ def band_edges() -> list[float]:
     return [per_band * k / (TABLE_ENTRIES - 1) for k in range(1, len(BAND_COLOURS))]
 
 
-def colour_nodes() -> list[tuple[float, tuple[float, float, float]]]:
+def colour_nodes(width: float | None = None) -> list[tuple[float, tuple[float, float, float]]]:
     """The (s', rgb) nodes of the piecewise-linear colour function that stands for the bands."""
     nodes = [(0.0, BAND_COLOURS[0])]
     for k, edge in enumerate(band_edges()):
-        nodes.append((edge - BAND_EDGE_WIDTH, BAND_COLOURS[k]))
+        nodes.append((edge - (BAND_EDGE_WIDTH if width is None else width), BAND_COLOURS[k]))
         nodes.append((edge, BAND_COLOURS[k + 1]))
     nodes.append((1.0, BAND_COLOURS[-1]))
     return nodes
@@ -199,12 +205,12 @@ def png_bytes(rgb8) -> bytes:
     return b"\x89PNG\r\n\x1a\n" + body
 
 
-def differences(mapper: str, image_source: str) -> list[str]:
+def differences(mapper: str, image_source: str, edge_width: float = BAND_EDGE_WIDTH) -> list[str]:
     """Every remaining difference between what VTK renders here and tetcast's peer-vfray scene."""
     zsweep = mapper == "zsweep"
     out = [
         "Colour bands: VTK's colour transfer function is piecewise linear, so each band edge is a "
-        f"ramp of width {BAND_EDGE_WIDTH:g} in s' ending at 64k/255 rather than a jump between "
+        f"ramp of width {edge_width:g} in s' ending at 64k/255 rather than a jump between "
         "two entries of a 256-entry table read at floor(255 s').",
         "Pixel positions: VTK puts column x of its image (a Bunyk ray, a ZSweep pixel) at "
         "device coordinate 2x/N - 1; the parallel scale N/(N-1) and the focal point moved by "
@@ -263,10 +269,14 @@ def differences(mapper: str, image_source: str) -> list[str]:
         ]
     if mapper == "bunyk-linear":
         out += [
-            "Integration: VTK's linear ray integrator computes Psi exactly (through Dawson's "
-            "integral) instead of reading a 512 x 512 table, and splits every segment at each "
-            "transfer-function node it crosses, so a band edge inside a tet changes the colour "
-            "there; the scene interpolates between the colours at the segment's two ends.",
+            "Integration: VTK's linear ray integrator computes Psi from a closed form (Dawson's "
+            "integral, in float) instead of reading a 512 x 512 table, and splits every segment "
+            "at each transfer-function node it crosses, so a band edge inside a tet changes the "
+            "colour there; the scene interpolates between the colours at the segment's two "
+            "ends.",
+            "Float Psi: for a piece of optical depth near 1e-7 VTK's float Psi has no correct "
+            "digits, so a ramp piece can add an error up to the colour step (negative channels "
+            "occur); the band-edge ramp width keeps the pieces long enough for most rays.",
         ]
     return out
 
@@ -399,11 +409,11 @@ def load_mesh(vtk, path: str):
     return out, npts, tets, srange
 
 
-def build_property(vtk, lmax: float):
+def build_property(vtk, lmax: float, edge_width: float | None = None):
     colour = vtk.vtkColorTransferFunction()
     colour.SetColorSpaceToRGB()
     colour.ClampingOn()
-    for s, (r, g, b) in colour_nodes():
+    for s, (r, g, b) in colour_nodes(edge_width):
         colour.AddRGBPoint(s, r, g, b)
     opacity = vtk.vtkPiecewiseFunction()
     opacity.AddPoint(0.0, EXTINCTION)
@@ -546,6 +556,12 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         "--image", help="float32 (N, N, 4) .npy: RGB in [0, 1] and alpha, row 0 at y = -1"
     )
     p.add_argument("--png", help="8-bit RGB PNG, row 0 at y = -1")
+    p.add_argument(
+        "--band-edge-width",
+        type=float,
+        default=BAND_EDGE_WIDTH,
+        help=f"width in s' of the colour ramp at each band edge (default {BAND_EDGE_WIDTH:g})",
+    )
     a = p.parse_args(argv)
     if a.size < 2:
         p.error("--size must be at least 2")
@@ -585,7 +601,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"vtk_runner: {e}", file=sys.stderr)
         return EXIT_NO_WINDOW
 
-    prop = build_property(vtk, lmax)
+    prop = build_property(vtk, lmax, args.band_edge_width)
     mapper, integrator, threads_used = build_mapper(vtk, args.mapper, args.threads)
     mapper.SetInputData(grid)
     volume = vtk.vtkVolume()
@@ -668,7 +684,8 @@ def main(argv: list[str] | None = None) -> int:
         "nan_rays": None if args.mapper == "zsweep" else nan_rays,
         "window_check_max_levels": None if args.mapper == "zsweep" else window_check,
         "opengl_window": window.GetClassName(),
-        "differences": differences(args.mapper, image_source),
+        "band_edge_width": args.band_edge_width,
+        "differences": differences(args.mapper, image_source, args.band_edge_width),
     }
     if nan_pixels is None:
         result["nan_pixels_note"] = (
