@@ -281,6 +281,16 @@ def differences(mapper: str, image_source: str, edge_width: float = BAND_EDGE_WI
     return out
 
 
+def current_rss_bytes() -> int | None:
+    """The process's resident memory now (Linux), to tell the mesh's share of the peak from the
+    renderer's."""
+    try:
+        with open("/proc/self/statm") as f:
+            return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+    except (OSError, ValueError, IndexError):
+        return None
+
+
 def write_atomic_bytes(path: str, data: bytes) -> None:
     with atomic_path(path) as tmp:
         with open(tmp, "wb") as f:
@@ -512,7 +522,7 @@ def display_filter(image8):
 
 
 def read_window(vtk, window, size: int):
-    """The window's RGBA as an (N, N, 4) float32 array in [0, 1], bottom-up rows."""
+    """The window's RGBA as an (N, N, 4) uint8 array, bottom-up rows."""
     import numpy as np
     from vtkmodules.util import numpy_support as ns
 
@@ -527,7 +537,7 @@ def read_window(vtk, window, size: int):
     data = ns.vtk_to_numpy(img.GetPointData().GetScalars()).reshape(ny, nx, 4)
     if (nx, ny) != (size, size):
         raise RuntimeError(f"the window is {nx} x {ny}, not {size} x {size}")
-    return data.astype(np.float32) / 255.0
+    return np.array(data, dtype=np.uint8)
 
 
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
@@ -622,6 +632,7 @@ def main(argv: list[str] | None = None) -> int:
     camera.SetParallelScale(cam_setup["parallel_scale"])
     camera.SetClippingRange(*cam_setup["clipping_range"])
 
+    rss_before = current_rss_bytes()
     frames = []
     for _ in range(args.frames):
         w0 = time.perf_counter()
@@ -631,10 +642,12 @@ def main(argv: list[str] | None = None) -> int:
         w1 = time.perf_counter()
         frames.append({"wall_s": w1 - w0, "cpu_s": c1 - c0})
     median_wall, median_cpu = medians(frames)
+    peak_rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024  # before the re-cast
 
     if args.mapper == "zsweep":
         image_source = "window"
-        image = read_window(vtk, window, args.size)
+        window8 = read_window(vtk, window, args.size)
+        image = window8.astype(np.float32) / np.float32(255.0)
         nan_pixels = None
     else:
         image_source = "rays"
@@ -645,7 +658,7 @@ def main(argv: list[str] | None = None) -> int:
         # The re-cast rays, converted to 8 bits and filtered as VTK displays them, must give the
         # window that VTK drew: the largest difference, in 8-bit levels, proves the float image
         # is VTK's own (a level or so is the filter's rounding).
-        shown = read_window(vtk, window, args.size) * 255.0
+        shown = read_window(vtk, window, args.size).astype(np.float64)
         rays8 = np.dstack([to_8bit(image[..., :3]), to_8bit(image[..., 3:])])
         window_check = float(np.abs(display_filter(rays8) - shown).max())
     image = np.flipud(image)  # VTK's rows go bottom-up; output row 0 is y = -1
@@ -661,6 +674,7 @@ def main(argv: list[str] | None = None) -> int:
         "vtkMultiThreader interleaves image rows)"
         if args.mapper != "zsweep"
         else "none: vtkUnstructuredGridVolumeZSweepMapper is single-threaded",
+        "mapper_class": mapper.GetClassName(),
         "integrator": integrator.GetClassName(),
         "size": args.size,
         "frames": frames,
@@ -668,7 +682,8 @@ def main(argv: list[str] | None = None) -> int:
         "first_cpu_s": frames[0]["cpu_s"],
         "median_wall_s": median_wall,
         "median_cpu_s": median_cpu,
-        "peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
+        "peak_rss_bytes": peak_rss,
+        "rss_before_frames_bytes": rss_before,
         "mesh": str(args.mesh),
         "mesh_tets": int(tets.shape[0]),
         "mesh_points": int(points.shape[0]),
@@ -695,7 +710,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.image:
         write_npy(args.image, clamped)
     if args.png:
-        write_atomic_bytes(args.png, png_bytes(to_8bit(image[..., :3])))
+        # the window's own bytes for ZSweep; VTK's conversion of the re-cast rays for Bunyk
+        rgb8 = np.flipud(window8)[..., :3] if image_source == "window" else to_8bit(image[..., :3])
+        write_atomic_bytes(args.png, png_bytes(rgb8))
     write_atomic_bytes(args.out, (json.dumps(result, indent=2) + "\n").encode())
     window.Finalize()
     return 0

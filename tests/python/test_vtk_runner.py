@@ -218,10 +218,23 @@ def test_result_json_and_image(slab_renders, mapper):
     assert result["mesh_tets"] == 6 and result["mesh_points"] == 10
     assert result["opengl_window"].startswith("vtk")
     assert result["peak_rss_bytes"] > 0
+    assert result["rss_before_frames_bytes"] is None or result["rss_before_frames_bytes"] > 0
     assert result["differences"] and all(isinstance(s, str) for s in result["differences"])
     d = np.array(SLAB[1]) - np.array(SLAB[0])
     assert result["longest_edge"] == pytest.approx(float(np.linalg.norm(d)))
     assert np.all(image >= 0.0) and np.all(image <= 1.0)
+
+
+@pytest.mark.parametrize("mapper", vr.MAPPERS)
+def test_png_is_the_image_in_8_bits(slab_renders, mapper):
+    from PIL import Image
+
+    _, image, png = slab_renders[mapper]
+    rgb8 = np.asarray(Image.open(png).convert("RGB")).astype(int)
+    if mapper == "zsweep":  # the window's bytes
+        assert np.array_equal(rgb8, np.rint(image[..., :3] * 255.0).astype(int))
+    else:  # VTK's truncation of the re-cast rays
+        assert np.array_equal(rgb8, vr.to_8bit(image[..., :3]).astype(int))
 
 
 @pytest.mark.parametrize("mapper", ["bunyk-preint", "bunyk-linear"])
