@@ -247,7 +247,9 @@ def differences(mapper: str, image_source: str, edge_width: float = BAND_EDGE_WI
                 "window_check_max_levels is how far the window VTK drew is from those rays "
                 "converted and filtered as VTK displays them."
                 if image_source == "rays"
-                else "the window read back (8 bits, linearly filtered texture)."
+                else "the window read back: VTK's 8-bit ray image drawn as a linearly filtered "
+                "texture whose texel mapping blends neighbouring rays by up to half a pixel "
+                "towards the borders."
             ),
             "Degenerate faces: VTK's Bunyk traversal returns NaN scalars or lengths for rays "
             "lying in a face seen edge-on (nan_rays counts them), such as rays along a planar "
@@ -567,6 +569,15 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     )
     p.add_argument("--png", help="8-bit RGB PNG, row 0 at y = -1")
     p.add_argument(
+        "--image-source",
+        choices=("rays", "window"),
+        default="rays",
+        help="rays (Bunyk only; ZSweep always reads the window): re-cast every ray with VTK's "
+        "iterator and integrator after the timed frames for the float values before VTK's clamp, "
+        "which costs about a frame's time more in Python; window: read the window back (8 bits, "
+        "filtered by VTK's texture display)",
+    )
+    p.add_argument(
         "--band-edge-width",
         type=float,
         default=BAND_EDGE_WIDTH,
@@ -644,7 +655,7 @@ def main(argv: list[str] | None = None) -> int:
     median_wall, median_cpu = medians(frames)
     peak_rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024  # before the re-cast
 
-    if args.mapper == "zsweep":
+    if args.mapper == "zsweep" or args.image_source == "window":
         image_source = "window"
         window8 = read_window(vtk, window, args.size)
         image = window8.astype(np.float32) / np.float32(255.0)
@@ -696,15 +707,16 @@ def main(argv: list[str] | None = None) -> int:
         "image_source": image_source,
         "covered_pixels": covered,
         "nan_pixels": nan_pixels,
-        "nan_rays": None if args.mapper == "zsweep" else nan_rays,
-        "window_check_max_levels": None if args.mapper == "zsweep" else window_check,
+        "nan_rays": None if image_source == "window" else nan_rays,
+        "window_check_max_levels": None if image_source == "window" else window_check,
         "opengl_window": window.GetClassName(),
         "band_edge_width": args.band_edge_width,
         "differences": differences(args.mapper, image_source, args.band_edge_width),
     }
     if nan_pixels is None:
         result["nan_pixels_note"] = (
-            "ZSweep's float image is not exposed; VTK's 8-bit image has no NaN"
+            "the image is the window's: VTK's 8-bit image has no NaN (ZSweep's float image is "
+            "not exposed)"
         )
 
     if args.image:

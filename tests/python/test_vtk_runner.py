@@ -314,6 +314,22 @@ def test_threads_reported(vtk_available, tmp_path, monkeypatch):
     assert json.loads(out.read_text())["threads"] == 1
 
 
+def test_bunyk_window_image_source(vtk_available, tmp_path, monkeypatch):
+    # The window is the ray image in 8 bits through VTK's linearly filtered texture, which may
+    # blend a pixel with its neighbour: the slab's pixels are lit, and nothing a pixel beyond.
+    points, tets = box_mesh(*SLAB)
+    mesh = write_vtk(tmp_path / "slab.vtk", points, tets)
+    out, image = tmp_path / "r.json", tmp_path / "r.npy"
+    args = ["--mesh", mesh, "--mapper", "bunyk-linear", "--size", N, "--frames", 1]
+    args += ["--image-source", "window", "--out", out, "--image", image]
+    assert run_main(args, monkeypatch) == 0
+    result, img = json.loads(out.read_text()), np.load(image)
+    assert result["image_source"] == "window"
+    assert result["nan_pixels"] is None and result["nan_rays"] is None
+    lit = img[..., 3] > 0
+    assert lit[1:11, 1:17].all() and not lit[12:, :].any() and not lit[:, 18:].any()
+
+
 def bad_meshes(d: Path) -> dict[str, Path]:
     points, tets = box_mesh(*SLAB)
     hexes = np.arange(8).reshape(1, 8)
