@@ -31,6 +31,7 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
+from matplotlib import ticker
 
 from analysis import figures, tables
 from analysis.peers.rounds import read_png_rgb
@@ -161,6 +162,14 @@ def write(df: pd.DataFrame, stem: str) -> None:
                        label="tab:peers", latex_columns=cols)
 
 
+def minor_label(v: float, _pos: object = None) -> str:
+    """Plain numbers at 2 and 5 times a power of ten, nothing at the other minor ticks."""
+    if v <= 0:
+        return ""
+    lead = round(v / 10 ** math.floor(math.log10(v)), 6)
+    return f"{v:g}" if lead in (2.0, 5.0) else ""
+
+
 def figure(df: pd.DataFrame, stem: str) -> None:
     """Frame time against pixels, log-log: one line per peer and per tetcast renderer, one panel per
     (dataset, threads)."""
@@ -168,7 +177,7 @@ def figure(df: pd.DataFrame, stem: str) -> None:
     n = max(len(keys), 1)
     cols = min(n, 3)
     rows_n = math.ceil(n / cols)
-    fig, axes = figures.subplots(rows_n, cols, figsize=(4.2 * cols, 3.4 * rows_n + 0.8), squeeze=False)
+    fig, axes = figures.subplots(rows_n, cols, figsize=(4.2 * cols, 3.2 * rows_n + 0.6), squeeze=False)
     flat = [ax for row in axes for ax in row]
     handles: dict[str, Any] = {}
     for ax, (ds, threads) in zip(flat, keys):
@@ -186,6 +195,11 @@ def figure(df: pd.DataFrame, stem: str) -> None:
             handles.setdefault(name, h)
         ax.set_xscale("log")
         ax.set_yscale("log")
+        sizes = sorted({int(x) for x in g["size"]})
+        ax.set_xticks([x * x for x in sizes], [f"{x}²" for x in sizes])
+        ax.xaxis.set_minor_locator(ticker.NullLocator())
+        ax.yaxis.set_major_formatter(ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+        ax.yaxis.set_minor_formatter(ticker.FuncFormatter(minor_label))
         ax.set_title(f"{ds}, {threads} thread{'s' if threads > 1 else ''}", fontsize=10)
         ax.set_xlabel("pixels")
         ax.set_ylabel("frame s (wall; authors: CPU)")
@@ -198,5 +212,5 @@ def figure(df: pd.DataFrame, stem: str) -> None:
     if handles:
         fig.legend(list(handles.values()), list(handles), loc="lower center", ncol=min(len(handles), 4), fontsize=8,
                    frameon=False)
-    fig.tight_layout(rect=(0, 0.12 if handles else 0, 1, 1))
+    fig.tight_layout(rect=(0, 0.6 / (3.2 * rows_n + 0.6) if handles else 0, 1, 1))
     figures.save(fig, stem)
