@@ -77,7 +77,7 @@ accuracy: build
 	$(call say,accuracy: workflow with configs/accuracy.yaml into results/)
 	$(SNAKEMAKE) --configfile configs/accuracy.yaml --cores $(JOBS)
 
-# Hexahedral grids as they are against their 5-tet split (issue 9, docs/hex.md): blunt, post and
+# Hexahedral grids as they are against their 5-tet split (docs/hex.md): blunt, post and
 # comb, each hex-capable renderer -> results/tables/hex.{csv,md,tex}.
 hex: build
 	$(call say,hex: analysis/hex_compare.py into results/)
@@ -136,7 +136,7 @@ bench: build
 bench-compare:
 	$(PY) -m analysis.bench compare $(A) $(B)
 
-# Issue 8's performance table: every renderer on the authors' scene, 1 and 2 threads, 512 and 1024,
+# The performance table: every renderer on the authors' scene, 1 and 2 threads, 512 and 1024,
 # time (tetcast-bench medians), tet steps/s, Callgrind Ir per step, bytes, ratios to evfray and to the
 # authors' code (configs/performance.yaml; long: see its budget note).
 .PHONY: performance

@@ -1,4 +1,4 @@
-"""The hexahedral grids as they are against their 5-tet split (issue 9): results/tables/hex.{csv,md,tex}.
+"""The hexahedral grids as they are against their 5-tet split: results/tables/hex.{csv,md,tex}.
 
 For each PLOT3D dataset (blunt, post, comb by default) the grid is loaded twice, as hexes
 (``tetcast mesh plot3d --cells hex``) and split into 5 tets per hex (``--cells tets``, the thesis's
