@@ -33,8 +33,13 @@ For the Bunyk mappers the runner re-casts every ray after the timed frames with 
 ray iterator and integrator (VTK's per-pixel loop, including its stop at opacity 0.99, written
 here with VTK's objects) to get the float values before VTK's clamp, NaN included; it checks them
 against the window (``window_check_max_levels``: the re-cast rays in 8 bits, filtered as VTK
-displays them, against the window's pixels, about one level of filter rounding at most). For
-ZSweep, whose internals are not exposed, the image is the window read back (8 bits, filtered).
+displays them, against the window's pixels, about one level of filter rounding at most). That
+costs about one more frame, in Python; ``--image-source window`` skips it. For ZSweep, whose
+internals are not exposed, the image is always the window read back (8 bits, filtered).
+
+Threads: ``--threads`` sets the Bunyk mapper's NumberOfThreads, the threads of its own
+vtkMultiThreader, which take the image rows in turn; VTK's per-frame set-up before them (the
+view-dependent face data and per-pixel entry lists) runs on one thread. ZSweep has no threads.
 
 Off-screen rendering needs no X server: unless VTK_DEFAULT_OPENGL_WINDOW says otherwise the runner
 asks VTK's wheel for ``vtkEGLRenderWindow`` (EGL with Mesa's software llvmpipe, the Debian packages
