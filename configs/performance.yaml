@@ -37,9 +37,10 @@ performance:
 # peers.authors.source) and VTK's mappers (the vtk wheel, `make peers` installs it), timed in the same
 # jobs as tetcast's renderers, round after round; the table above takes its vs_authors and
 # vs_vtk_bunyk from here. The authors' code is single-threaded: its two-thread rows compare it with
-# tetcast's two-thread wall time. VTK's ZSweep (one thread, a minute a frame on post at 512) runs
-# at 512 only; a peer that is absent is skipped with a notice and its rows say why.
-# Budget: about an hour on an idle 2-core machine (VTK's frames dominate).
+# tetcast's two-thread wall time. VTK's ZSweep (one thread, about two minutes of CPU a frame on blunt
+# at 512 in this view) runs once a round on blunt at 512 only; a peer that is absent is skipped with
+# a notice and its rows say why.
+# Budget: about 1.5 hours on an idle 2-core machine (VTK's frames dominate).
 peers:
   datasets: [blunt, post, spx2]
   sizes: [512, 1024]
@@ -49,5 +50,7 @@ peers:
   vtk:
     mappers: [bunyk-preint, bunyk-linear, zsweep]
     frames: 2
+    frames_per_mapper: {zsweep: 1}
+    datasets: {zsweep: [blunt]}
     sizes: {zsweep: [512]}
     threads: {zsweep: [1]}

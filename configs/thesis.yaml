@@ -39,7 +39,7 @@ paper:
 # The peers beside tetcast (rules/peers.smk): the authors' EVF-Ray code (PEERS_AUTHORS_SOURCE) and VTK's
 # mappers (`make peers` installs the vtk wheel) on the datasets and sizes the authors timed, timed in
 # the same rounds as tetcast's renderers. The authors' code needs a step cap at 2048 (one spx2 ray
-# loops forever there), so it stops at 1024.
+# loops forever there), so it stops at 1024. VTK's ZSweep takes minutes a frame: blunt at 512 only.
 peers:
   datasets: [blunt, post, spx2]
   sizes: [512, 1024]
@@ -48,5 +48,7 @@ peers:
   rounds: 5
   vtk:
     frames: 2
+    frames_per_mapper: {zsweep: 1}
+    datasets: {zsweep: [blunt]}
     sizes: {zsweep: [512]}
     threads: {zsweep: [1]}

@@ -7,7 +7,7 @@
 
 import os
 
-from analysis.peers import authors, rounds, stage, table
+from analysis.peers import authors, stage
 from analysis.peers import settings as peer_settings
 
 PEERS = peer_settings.parse(config.get("peers"), strict=S.strict)
@@ -29,8 +29,7 @@ rule peers_build_authors:
     log:
         S.log("peers", "peers_build_authors", "{peer_size}"),
     run:
-        rounds.build_authors(PEERS, int(wildcards.peer_size), os.path.join(S.repo, "build-peers", "authors"),
-                             os.path.join(S.repo, "build-peers", "authors-source"), output[0], log[0])
+        stage.build_job(PEERS, S.repo, int(wildcards.peer_size), output[0], log[0])
 
 
 rule peers_inputs:
@@ -85,12 +84,7 @@ rule peers_time:
     log:
         S.log("peers", "peers_time", "{peer_dataset}-{peer_size}-t{peer_threads}"),
     run:
-        job = rounds.JobInputs(dataset=wildcards.peer_dataset, size=int(wildcards.peer_size),
-                               threads=int(wildcards.peer_threads), tetcast=input.tool, mesh=input.mesh,
-                               authors_status=input.build,
-                               authors_inputs=stage.inputs_dir(S.results, wildcards.peer_dataset),
-                               vtk_mesh=stage.vtk_mesh_path(S.results, wildcards.peer_dataset))
-        rounds.run_job(PEERS, job, output[0], log[0])
+        stage.time_job(PEERS, S.results, wildcards, input, output[0], log[0])
 
 
 rule peers_table:
@@ -106,9 +100,4 @@ rule peers_table:
     log:
         S.log("peers", "peers_table", "peers"),
     run:
-        df = table.build_table(input.time, stage.reference_inputs(PEERS, S.results, PEER_AVAILABLE), CTX.provenance,
-                               lambda d: stage.dataset_sha256(S.results, d))
-        table.write(df, output.csv[: -len(".csv")])
-        table.figure(df, output.pdf[: -len(".pdf")])
-        with open(log[0], "w", encoding="utf-8") as f:
-            f.write(df.to_string() + "\n")
+        stage.table_job(PEERS, S.results, PEER_AVAILABLE, input.time, CTX.provenance, output, log[0])

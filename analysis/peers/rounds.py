@@ -92,12 +92,17 @@ class VtkParticipant(Participant):
     def __init__(self, mapper: str, python: str, mesh: str, size: int, threads: int, frames: int, time_limit_s: float):
         self.mapper, self.python, self.mesh, self.size, self.threads = mapper, python, mesh, size, threads
         self.frames, self.limit, self.name = frames, time_limit_s, vtk_peer(mapper)
+        self.image_kept = False
 
     def run_once(self, work: Path, log: str) -> dict[str, Any]:
         out, png = work / f"{self.name}.json", work / f"{self.name}.png"
         cmd = [self.python, "-m", "analysis.peers.vtk_runner", "--mesh", self.mesh, "--mapper", self.mapper,
                "--size", str(self.size), "--threads", str(self.threads), "--frames", str(self.frames),
                "--out", str(out), "--png", str(png)]
+        # The table compares the first round's image; later rounds take the one VTK drew instead of
+        # re-casting every ray for its float values (about one more frame, after the timed ones).
+        if self.image_kept:
+            cmd += ["--image-source", "window"]
         repo = str(Path(__file__).resolve().parents[2])
         env = {**os.environ, "PYTHONPATH": repo + os.pathsep + os.environ.get("PYTHONPATH", "")}
         m = run_measured(cmd, cwd=repo, time_limit_s=self.limit, env=env)
@@ -112,8 +117,10 @@ class VtkParticipant(Participant):
             raise authors.PeerRunFailed(f"VTK's {self.mapper} wrote no result or no image; see {log}")
         r = json.loads(out.read_text(encoding="utf-8"))
         image = read_png_rgb(png)
+        self.image_kept = True
         keep = {k: r.get(k) for k in ("first_wall_s", "first_cpu_s", "median_wall_s", "median_cpu_s", "vtk_version",
-                                      "opengl_window", "nan_pixels", "differences", "longest_edge")}
+                                      "opengl_window", "nan_pixels", "nan_rays", "image_source", "differences",
+                                      "longest_edge")}
         keep.update(frame_wall_s=r.get("median_wall_s"), frame_cpu_s=r.get("median_cpu_s"),
                     peak_rss_bytes=m.peak_rss_bytes, _image=image)
         return keep
@@ -165,8 +172,8 @@ def participants(p: PeerSettings, j: JobInputs) -> tuple[list[Participant], dict
             out.append(AuthorsParticipant(authors_binary(j.authors_status), j.authors_inputs, j.dataset, p.time_limit_s))
         except authors.PeerUnavailable as e:
             absent[AUTHORS] = str(e)
-    for mapper in p.vtk_mappers_for(j.size, j.threads):
-        out.append(VtkParticipant(mapper, j.python, j.vtk_mesh, j.size, j.threads, p.vtk.frames, p.time_limit_s))
+    for mapper in p.vtk_mappers_for(j.dataset, j.size, j.threads):
+        out.append(VtkParticipant(mapper, j.python, j.vtk_mesh, j.size, j.threads, p.vtk_frames(mapper), p.time_limit_s))
     zs = "zsweep-orig"
     absent[zs] = ("no source given (peers.zsweep_orig.source)" if not p.zsweep_orig.source else
                   "not run: the original ZSweep is an interactive GLUT demo and tetcast has no batch driver for it yet")

@@ -29,8 +29,10 @@ class VtkSettings:
     enabled: bool = True
     mappers: tuple[str, ...] = VTK_MAPPERS
     frames: int = 3  # per round: the first (VTK builds its structures then) and the later ones
-    # A mapper is run only at these sizes and thread counts (empty: all of the stage's); VTK's
-    # ZSweep is single-threaded and takes a minute a frame on post at 512.
+    frames_per_mapper: Mapping[str, int] = field(default_factory=dict)  # overrides, e.g. {zsweep: 1}
+    # A mapper is run only on these datasets, at these sizes and thread counts (absent: all of the
+    # stage's); VTK's ZSweep is single-threaded and takes minutes a frame at 512.
+    datasets: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
     sizes: Mapping[str, tuple[int, ...]] = field(default_factory=dict)
     threads: Mapping[str, tuple[int, ...]] = field(default_factory=dict)
 
@@ -58,11 +60,15 @@ class PeerSettings:
     def enabled(self) -> bool:
         return bool(self.datasets and self.sizes and self.renderers)
 
-    def vtk_mappers_for(self, size: int, threads: int) -> tuple[str, ...]:
+    def vtk_mappers_for(self, dataset: str, size: int, threads: int) -> tuple[str, ...]:
         if not self.vtk.enabled:
             return ()
-        return tuple(m for m in self.vtk.mappers
-                     if size in self.vtk.sizes.get(m, (size,)) and threads in self.vtk.threads.get(m, (threads,)))
+        v = self.vtk
+        return tuple(m for m in v.mappers if dataset in v.datasets.get(m, (dataset,))
+                     and size in v.sizes.get(m, (size,)) and threads in v.threads.get(m, (threads,)))
+
+    def vtk_frames(self, mapper: str) -> int:
+        return int(self.vtk.frames_per_mapper.get(mapper, self.vtk.frames))
 
 
 def parse(section: Mapping[str, Any] | None, strict: bool = False) -> PeerSettings:
@@ -83,6 +89,8 @@ def parse(section: Mapping[str, Any] | None, strict: bool = False) -> PeerSettin
                                 step_cap=int(a.get("step_cap", 0))),
         vtk=VtkSettings(enabled=bool(v.get("enabled", True)), mappers=tuple(v.get("mappers", VTK_MAPPERS)),
                         frames=int(v.get("frames", 3)),
+                        frames_per_mapper={k: int(n) for k, n in (v.get("frames_per_mapper") or {}).items()},
+                        datasets={k: tuple(vals) for k, vals in (v.get("datasets") or {}).items()},
                         sizes={k: tuple(int(x) for x in vals) for k, vals in (v.get("sizes") or {}).items()},
                         threads={k: tuple(int(x) for x in vals) for k, vals in (v.get("threads") or {}).items()}),
         zsweep_orig=ZsweepOrigSettings(source=z.get("source")),

@@ -17,9 +17,10 @@ from __future__ import annotations
 import json
 import os
 from pathlib import Path
+from typing import Any
 
 from analysis.meshes import run_logged
-from analysis.peers import authors_inputs
+from analysis.peers import authors_inputs, rounds, table
 from analysis.peers.settings import PeerSettings
 from analysis.provenance import not_applicable, unknown
 
@@ -99,3 +100,28 @@ def dataset_sha256(results: str, dataset: str) -> str:
         return str(json.loads(Path(path).read_text(encoding="utf-8"))["dataset_sha256"])
     except (OSError, KeyError, ValueError):
         return unknown(f"no checksum record {path}")
+
+
+# --- the jobs, as rules/peers.smk calls them ----------------------------------------------------------
+
+def build_job(p: PeerSettings, repo: str, size: int, output: str, log: str) -> None:
+    rounds.build_authors(p, size, os.path.join(repo, "build-peers", "authors"),
+                         os.path.join(repo, "build-peers", "authors-source"), output, log)
+
+
+def time_job(p: PeerSettings, results: str, wildcards: Any, inputs: Any, output: str, log: str) -> None:
+    dataset = wildcards.peer_dataset
+    job = rounds.JobInputs(dataset=dataset, size=int(wildcards.peer_size), threads=int(wildcards.peer_threads),
+                           tetcast=inputs.tool, mesh=inputs.mesh, authors_status=inputs.build,
+                           authors_inputs=inputs_dir(results, dataset), vtk_mesh=vtk_mesh_path(results, dataset))
+    rounds.run_job(p, job, output, log)
+
+
+def table_job(p: PeerSettings, results: str, available: set[str], records: list[str], provenance_of: Any,
+              output: Any, log: str) -> None:
+    df = table.build_table(records, reference_inputs(p, results, available), provenance_of,
+                           lambda d: dataset_sha256(results, d))
+    table.write(df, output.csv[: -len(".csv")])
+    table.figure(df, output.pdf[: -len(".pdf")])
+    with open(log, "w", encoding="utf-8") as f:
+        f.write(df.to_string() + "\n")

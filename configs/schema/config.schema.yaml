@@ -447,6 +447,16 @@ properties:
             items: {enum: [bunyk-preint, bunyk-linear, zsweep]}
             default: [bunyk-preint, bunyk-linear, zsweep]
           frames: {type: integer, minimum: 1, default: 3, description: "frames per round: the first (VTK builds its structures) and the later ones (median)"}
+          frames_per_mapper:
+            description: "per mapper, frames per round instead of `frames` (VTK's ZSweep takes minutes a frame)"
+            type: object
+            additionalProperties: {type: integer, minimum: 1}
+            default: {}
+          datasets:
+            description: "per mapper, the only datasets it runs on (default: every dataset of the stage)"
+            type: object
+            additionalProperties: {type: array, items: {type: string}}
+            default: {}
           sizes:
             description: "per mapper, the only sizes it runs at (default: every size of the stage)"
             type: object

@@ -121,6 +121,11 @@ def test_participants_skip_the_authors_with_the_build_jobs_reason(tmp_path):
     who, absent = rounds.participants(p, j)
     assert absent["authors"] == "no source given"
     assert [x.name for x in who] == ["vtk-bunyk-linear", "evfray"]  # VTK's ZSweep runs on one thread only
+    one = settings.parse({"datasets": ["blunt", "post"], "sizes": [64], "renderers": ["evfray"],
+                          "vtk": {"mappers": ["zsweep"], "frames": 3, "frames_per_mapper": {"zsweep": 1},
+                                  "datasets": {"zsweep": ["post"]}}})
+    assert one.vtk_mappers_for("blunt", 64, 1) == () and one.vtk_mappers_for("post", 64, 1) == ("zsweep",)
+    assert one.vtk_frames("zsweep") == 1 and one.vtk_frames("bunyk-linear") == 3
 
 
 def test_run_job_goes_on_when_a_participant_fails_and_writes_images(tmp_path, monkeypatch):
