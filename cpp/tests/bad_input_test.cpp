@@ -707,8 +707,8 @@ TEST_F(BadInput, Directory) {
 TEST_F(BadInput, UnknownFormat) {
   const std::string p = Put("mesh.stl", "solid x\n");
   EXPECT_INPUT_ERROR(LoadMesh(p), p, "unknown mesh format");
-  EXPECT_INPUT_ERROR(SaveMesh(MakeSynthMesh("onetet"), dir_.File("out.vtk")), dir_.File("out.vtk"),
-                     "unknown output format");
+  EXPECT_INPUT_ERROR(SaveMesh(MakeSynthMesh("onetet"), dir_.File("out.stl")), dir_.File("out.stl"),
+                     "unknown output format (use .off, .tcm or .vtk)");
 }
 
 // --- the command-line tool ------------------------------------------------------------------------
