@@ -75,7 +75,7 @@ TEST(RoundTrip, OffGivesBackIdenticalMesh) {
 }
 
 // The VTK writer feeds VTK-based peers; its output must read back bit for bit, here and in VTK
-// (tests/python/test_peers_vtk.py reads it with VTK's own reader where the wheel is installed).
+// (tests/python/test_peers_stage.py reads it with VTK's own reader where the wheel is installed).
 TEST(RoundTrip, VtkLegacyGivesBackIdenticalMesh) {
   TempDir dir;
   for (const Mesh& m : RoundTripMeshes()) {

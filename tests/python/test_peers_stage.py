@@ -165,3 +165,33 @@ def test_run_measured_kills_a_hung_process_group(tmp_path):
     ok = process.run_measured(["sh", "-c", "echo hi; exit 2"], cwd=None, time_limit_s=10)
     assert ok.output == "hi\n" and ok.returncode == 2 and not ok.timed_out
     assert ok.failure("x", 10) == "x exited 2"
+
+
+TETCAST = Path(__file__).resolve().parents[2] / "build" / "bin" / "tetcast"
+
+
+def test_the_vtk_file_tetcast_writes_is_what_vtks_reader_reads(tmp_path):
+    """VTK's peers render tetcast's meshes through this file: VTK must read the same points, tets
+    and scalars (tetcast's own reader reads it back bit for bit: cpp/tests/io_test.cpp)."""
+    vtk = pytest.importorskip("vtk")
+    if not TETCAST.exists():
+        pytest.skip("build/bin/tetcast is not built (make build)")
+    import subprocess
+
+    off, vtk_file = tmp_path / "d.off", tmp_path / "d.vtk"
+    subprocess.run([str(TETCAST), "mesh", "synth", "delaunay", "-o", str(off)], check=True, capture_output=True)
+    subprocess.run([str(TETCAST), "mesh", "convert", str(off), "-o", str(vtk_file)], check=True, capture_output=True)
+    from analysis.peers import authors_inputs
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    verts, tets = authors_inputs.read_off(off)
+    reader = vtk.vtkUnstructuredGridReader()
+    reader.SetFileName(str(vtk_file))
+    reader.Update()
+    grid = reader.GetOutput()
+    assert grid.GetNumberOfPoints() == len(verts) and grid.GetNumberOfCells() == len(tets)
+    assert np.array_equal(vtk_to_numpy(grid.GetPoints().GetData()), verts[:, :3])
+    assert np.array_equal(vtk_to_numpy(grid.GetPointData().GetScalars()), verts[:, 3])
+    cells = vtk_to_numpy(grid.GetCells().GetConnectivityArray()).reshape(-1, 4)
+    assert np.array_equal(cells, tets)
+    assert set(vtk_to_numpy(grid.GetCellTypesArray()).tolist()) == {vtk.VTK_TETRA}
