@@ -35,3 +35,4 @@ peers:
   renderers: [evfray-fast, evfray]
   rounds: 2
   strict: false
+  vtk: {mappers: [bunyk-linear], frames: 1}   # where the vtk wheel is installed: one quick mapper

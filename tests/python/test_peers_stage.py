@@ -194,4 +194,4 @@ def test_the_vtk_file_tetcast_writes_is_what_vtks_reader_reads(tmp_path):
     assert np.array_equal(vtk_to_numpy(grid.GetPointData().GetScalars()), verts[:, 3])
     cells = vtk_to_numpy(grid.GetCells().GetConnectivityArray()).reshape(-1, 4)
     assert np.array_equal(cells, tets)
-    assert set(vtk_to_numpy(grid.GetCellTypesArray()).tolist()) == {vtk.VTK_TETRA}
+    assert set(vtk_to_numpy(grid.GetCellTypes()).tolist()) == {vtk.VTK_TETRA}
