@@ -37,8 +37,8 @@ include: "rules/papi.smk"
 include: "rules/analysis.smk"
 include: "rules/accuracy.smk"
 include: "rules/stability.smk"
-include: "rules/performance.smk"
 include: "rules/peers.smk"
+include: "rules/performance.smk"
 include: "rules/paper.smk"
 
 

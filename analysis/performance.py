@@ -16,11 +16,13 @@ the authors' own scene (``--scene peer-vfray``), single and multi-thread:
   measured them in the same config's run, peer and renderer timed in alternating rounds
   (``vs_authors``, ``vs_vtk_bunyk``: the median of the per-round ratios, from tables/peers.csv;
   analysis/peers/table.py). No ratio divides by a time measured in another run;
-- instructions against a reference code's (``ir_vs_<peer>``: its instructions per tet step over
-  ours, above 1 when tetcast executes fewer). Unlike a ratio of times to a fixed reference time, it
-  does not move with the load of a shared machine. Ours are counted at ``callgrind_size``, the
-  reference's at the size it is given for (evfray-fast's count a step barely varies with the
-  image size; the faithful renderers', which reuse more computed faces at larger sizes, fall a few percent).
+- instructions against the authors' code (``ir_vs_authors``: its instructions per tet step over
+  ours, above 1 when tetcast executes fewer), both counted by Callgrind on the same frame at
+  ``callgrind_size``: the authors' program built by the peers stage, with collection limited to its
+  ray-cast kernel, and its instructions divided by the tet steps tetcast's ``evfray`` takes on that
+  frame (the authors' code does not count its steps; on spx2 at 512 the two counts were seen to
+  differ by 31 in 12.5 million). Unlike a ratio of times, it does not move with the load of a shared
+  machine.
 
 Outputs, under the results directory:
   performance/time/<dataset>-<size>.json            Google Benchmark's JSON of one process
@@ -76,8 +78,6 @@ class PerformanceSettings:
     scene: str = "peer-vfray"
     binary: str = "build/bin/tetcast-bench"  # relative to the repository
     callgrind_size: int = 256
-    # Reference instructions per tet step (Callgrind, single thread): {peer: {dataset: {size: Ir/step}}}.
-    reference_ir: Mapping[str, Mapping[str, Mapping[int, float]]] = field(default_factory=dict)
 
     @property
     def enabled(self) -> bool:
@@ -86,10 +86,6 @@ class PerformanceSettings:
 
 def parse_settings(section: Mapping[str, Any] | None) -> PerformanceSettings:
     s = dict(section or {})
-    def by_peer(key: str) -> dict[str, dict[str, dict[int, float]]]:
-        return {peer: {ds: {int(k): float(v) for k, v in sizes.items()} for ds, sizes in by_ds.items()}
-                for peer, by_ds in (s.get(key) or {}).items()}
-
     return PerformanceSettings(
         datasets=tuple(s.get("datasets", ())),
         sizes=tuple(int(x) for x in s.get("sizes", ())),
@@ -100,7 +96,6 @@ def parse_settings(section: Mapping[str, Any] | None) -> PerformanceSettings:
         scene=str(s.get("scene", "peer-vfray")),
         binary=str(s.get("binary", "build/bin/tetcast-bench")),
         callgrind_size=int(s.get("callgrind_size", 256)),
-        reference_ir=by_peer("reference_ir_per_step"),
     )
 
 
@@ -143,6 +138,42 @@ def time_inputs(p: PerformanceSettings, results: str) -> list[str]:
 
 def ir_inputs(p: PerformanceSettings, results: str) -> list[str]:
     return [ir_path(results, d, a) for d in p.datasets for a in p.algorithms]
+
+
+AUTHORS_IR = "authors"  # the authors' kernel's record sits beside ours: performance/ir/<dataset>-authors.json
+STEPS_FROM = "evfray"  # whose tet steps the authors' instructions are divided by
+
+
+def authors_ir_inputs(p: PerformanceSettings, results: str, peers_enabled: bool) -> list[str]:
+    """The authors' kernel's Callgrind records, where the config runs the authors' peer and evfray."""
+    if not (peers_enabled and STEPS_FROM in p.algorithms):
+        return []
+    return [ir_path(results, d, AUTHORS_IR) for d in p.datasets]
+
+
+def run_authors_callgrind(build_status: str, inputs_dir: str, dataset: str, size: int, ours: str, out: str,
+                          log: str, time_limit_s: float = 3600) -> None:
+    """The authors' kernel under Callgrind on the frame ``ours`` (evfray's record) measured; a peer
+    that is unavailable or fails is recorded as missing with its reason."""
+    from analysis.peers import authors, rounds
+
+    Path(log).parent.mkdir(parents=True, exist_ok=True)
+    Path(log).write_text("", encoding="utf-8")
+    record: dict[str, Any] = {"dataset": dataset, "algorithm": AUTHORS_IR, "size": size,
+                              "commit": authors.PINNED_COMMIT, "edits": authors.edits_digest()}
+    try:
+        binary = rounds.authors_binary(build_status)
+        with tempfile.TemporaryDirectory(prefix="tetcast-perf-authors-") as tmp:
+            t = authors.callgrind_kernel(binary, inputs_dir, dataset, tmp, time_limit_s, log)
+        steps = json.loads(Path(ours).read_text(encoding="utf-8")).get("tet_steps")
+        record.update(ir=int(t.get("Ir", 0)), tet_steps=steps, tet_steps_from=STEPS_FROM)
+        if steps and record["ir"] > 0:
+            record["ir_per_step"] = record["ir"] / steps
+        else:
+            record["missing_reason"] = f"no instructions collected, or {STEPS_FROM} has no tet steps for this frame"
+    except (authors.PeerUnavailable, authors.PeerRunFailed) as e:
+        record["missing_reason"] = str(e)
+    write_text(out, json.dumps(record, indent=2) + "\n")
 
 
 def bench_command(bench: str, p: PerformanceSettings, mesh: str, size: int, out: str) -> list[str]:
@@ -199,6 +230,14 @@ def run_callgrind(tetcast: str, mesh: str, dataset: str, algorithm: str, size: i
             else:
                 record["missing_reason"] = "no tet steps or no instructions collected"
         write_text(out, json.dumps(record, indent=2) + "\n")
+
+
+def authors_callgrind_job(p: PerformanceSettings, results: str, wildcards: Any, inputs: Any, out: str, log: str) -> None:
+    from analysis.peers import stage
+
+    dataset = wildcards.perf_dataset
+    run_authors_callgrind(inputs.build, stage.inputs_dir(results, dataset), dataset, p.callgrind_size, inputs.ours,
+                          out, log)
 
 
 def bench_rows(path: str) -> dict[tuple[str, int, str], dict[str, Any]]:
@@ -282,6 +321,7 @@ def build_table(p: PerformanceSettings, time_files: Sequence[str], ir_files: Seq
     for f in ir_files:
         r = json.loads(Path(f).read_text(encoding="utf-8"))
         ir[(r["dataset"], r["algorithm"])] = r
+    authors_ir = {ds: r.get("ir_per_step") for (ds, a), r in ir.items() if a == AUTHORS_IR}
     rows = []
     for f in time_files:
         stem = TIME_STEM.match(Path(f).stem)  # <dataset>-<size>
@@ -338,9 +378,8 @@ def build_table(p: PerformanceSettings, time_files: Sequence[str], ir_files: Seq
             r[col] = float(v) if split == FACES and v is not None and not pd.isna(v) else None
             if col == "vs_authors":
                 r["authors_s"] = pr.get("peer_frame_s") if split == FACES else None
-        for peer, by_ds in p.reference_ir.items():
-            ref = by_ds.get(r["dataset"], {}).get(r["size"])
-            r[f"ir_vs_{peer}"] = ratio(ref, r.get("ir_per_step")) if r["threads"] == 1 else None
+        # Both counted on the same frame at callgrind_size, so the same ratio stands on every size's row.
+        r["ir_vs_authors"] = ratio(authors_ir.get(r["dataset"]), r.get("ir_per_step")) if r["threads"] == 1 else None
         # Frame time over the same renderer's at the smallest size (1024 over 512: 4 if time
         # follows the pixel count).
         s0 = smallest[(r["dataset"], r["algorithm"], r["threads"], split)]

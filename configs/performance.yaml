@@ -28,11 +28,6 @@ performance:
   repetitions: 3
   scene: peer-vfray
   callgrind_size: 256
-  # The authors' ray-cast kernel under Callgrind (../shared/docs/PEER_SCENES.md): 5.94 G instructions
-  # for 12,495,848 tet steps on spx2 at 512. The table's ir_vs_authors is this over ours, a ratio that
-  # does not move with the machine's load as the ratios of times do.
-  reference_ir_per_step:
-    authors: {spx2: {512: 475.4}}
 # The peers (`make peers`, rules/peers.smk): the authors' EVF-Ray code (from PEERS_AUTHORS_SOURCE or
 # peers.authors.source) and VTK's mappers (the vtk wheel, `make peers` installs it), timed in the same
 # jobs as tetcast's renderers, round after round; the table above takes its vs_authors and

@@ -48,12 +48,32 @@ rule performance_ir:
                                   PERF.callgrind_size, PERF.scene, output[0], log[0])
 
 
+# The authors' ray-cast kernel under Callgrind on the frame evfray's count was made on (same scene,
+# size and mesh): its instructions over evfray's tet steps give ir_vs_authors.
+rule performance_ir_authors:
+    input:
+        build=stage.build_status_path(S.results, PERF.callgrind_size),
+        inputs=multiext(os.path.join(stage.inputs_dir(S.results, "{perf_dataset}"), "{perf_dataset}"),
+                        ".off", ".con", ".extf", ".tf", ".lmt"),
+        ours=performance.ir_path(S.results, "{perf_dataset}", performance.STEPS_FROM),
+    output:
+        performance.ir_path(S.results, "{perf_dataset}", performance.AUTHORS_IR),
+    wildcard_constraints:
+        perf_dataset=name_pattern(PERF.datasets),
+    log:
+        S.log("performance", "performance_ir_authors", "{perf_dataset}"),
+    run:
+        performance.authors_callgrind_job(PERF, S.results, wildcards, input, output[0], log[0])
+
+
 rule performance_table:
     input:
         time=performance.time_inputs(PERF, S.results),
         ir=performance.ir_inputs(PERF, S.results),
-        # The peers stage's table when the config has that stage (rules/peers.smk is included after this file).
-        peers=lambda w: [S.result("tables", "peers.csv")] if PEERS.enabled else [],
+        # The peers stage's table and the authors' kernel's instructions, when the config has that
+        # stage (rules/peers.smk, included before this file).
+        peers=[S.result("tables", "peers.csv")] if PEERS.enabled else [],
+        authors_ir=performance.authors_ir_inputs(PERF, S.results, PEERS.enabled and PEERS.authors.enabled),
     output:
         csv=S.result("tables", "performance.csv"),
         md=S.result("tables", "performance.md"),
@@ -62,5 +82,5 @@ rule performance_table:
     log:
         S.log("performance", "performance_table", "performance"),
     run:
-        performance.make_table(PERF, input.time, input.ir, CTX.provenance, output.csv, log[0],
+        performance.make_table(PERF, input.time, input.ir + input.authors_ir, CTX.provenance, output.csv, log[0],
                                input.peers[0] if input.peers else None)

@@ -312,3 +312,32 @@ def run(binary: Path, inputs_dir: str | os.PathLike[str], name: str, work_dir: s
     return AuthorsRun(phases_ms=parse_phases(m.output), wall_s=m.wall_s, cpu_s=m.cpu_s,
                       peak_rss_bytes=m.peak_rss_bytes, image=image,
                       visible_faces=int(visible.group(1)) if visible else None)
+
+
+# The ray-cast kernel: one call per visible face, in its own translation unit (so never inlined
+# into main), the seventh of the program's phases and all but a few milliseconds of its frame.
+KERNEL_FUNCTION = "vfRay(*"
+
+
+def callgrind_kernel(binary: Path, inputs_dir: str | os.PathLike[str], name: str, work_dir: str | os.PathLike[str],
+                     time_limit_s: float, log: str | os.PathLike[str]) -> dict[str, int]:
+    """The events Callgrind counts inside the ray-cast kernel of one run (``--toggle-collect``), as
+    {event: count}; PeerRunFailed if the run fails."""
+    from analysis import callgrind
+
+    work = Path(work_dir)
+    shutil.rmtree(work, ignore_errors=True)
+    (work / "run").mkdir(parents=True)
+    os.symlink(Path(inputs_dir).resolve(), work / "tet_offs")
+    out = work / "callgrind.out"
+    cmd = ["valgrind", "--tool=callgrind", f"--toggle-collect={KERNEL_FUNCTION}", f"--callgrind-out-file={out}",
+           str(binary.resolve()), name]
+    m = run_measured(cmd, cwd=work / "run", time_limit_s=time_limit_s)
+    with open(log, "a", encoding="utf-8") as f:
+        f.write(f"$ (cd {work / 'run'} && {' '.join(cmd)})\n{m.output}(exit status {m.returncode})\n")
+    failure = m.failure(f"{PROGRAM} on {name} under Callgrind", time_limit_s)
+    if failure or not out.exists():
+        raise PeerRunFailed(f"{failure or 'Callgrind wrote no output'}; see {log}")
+    totals = callgrind.totals(callgrind.parse(out))
+    shutil.rmtree(work, ignore_errors=True)
+    return totals

@@ -378,15 +378,6 @@ properties:
       scene: {type: string, minLength: 1, default: peer-vfray}
       binary: {type: string, minLength: 1, default: build/bin/tetcast-bench, description: "relative to the repository"}
       callgrind_size: {type: integer, minimum: 1, maximum: 65536, default: 256}
-      reference_ir_per_step:
-        description: "reference codes' instructions per tet step (Callgrind, single thread): {peer: {dataset: {size: Ir per step}}}"
-        type: object
-        additionalProperties:
-          type: object
-          additionalProperties:
-            type: object
-            additionalProperties: {type: number, exclusiveMinimum: 0}
-        default: {}
   peers:
     description: >
       stage "peers" (analysis/peers/, `make peers`): the authors' EVF-Ray code and VTK's mappers timed beside

@@ -18,7 +18,6 @@ PROV = Provenance("c0ffee", "false", "test", "n/a", "gcc", "cpu", "2026-01-01T00
 SETTINGS_SECTION = {
     "datasets": ["blunt"], "sizes": [512, 1024], "threads": [1, 2], "algorithms": ["evfray", "evfray-fast"],
     "repetitions": 3,
-    "reference_ir_per_step": {"authors": {"blunt": {512: 940.0}}},
 }
 SETTINGS = performance.parse_settings(SETTINGS_SECTION)
 
@@ -61,7 +60,8 @@ def make_table(tmp_path: Path) -> pd.DataFrame:
         bench_json(tmp_path / "blunt-1024.json", 1024, {"evfray": [1.6, 1.6, 1.6], "evfray-fast": [0.4, 0.4, 0.4],
                                                         "evfray@t2": [0.8, 0.8, 0.8]}, 4000),
     ]
-    ir = [ir_json(tmp_path / "ir-evfray.json", "evfray", 470.0), ir_json(tmp_path / "ir-fast.json", "evfray-fast", None)]
+    ir = [ir_json(tmp_path / "ir-evfray.json", "evfray", 470.0), ir_json(tmp_path / "ir-fast.json", "evfray-fast", None),
+          ir_json(tmp_path / "ir-authors.json", performance.AUTHORS_IR, 940.0)]
     return performance.build_table(SETTINGS, t, ir, lambda sha: PROV, peers_csv(tmp_path))
 
 
@@ -104,9 +104,11 @@ def test_medians_rates_and_ratios(tmp_path: Path) -> None:
     assert pd.isna(row(df, 512, "evfray-fast", 1).vs_vtk_bunyk)
     assert row(df, 1024, "evfray", 1).time_over_smallest == pytest.approx(3.2)
     assert row(df, 512, "evfray", 1).ir_per_step == pytest.approx(470.0)
-    # The authors' instructions per step over ours: where both are known, one thread.
+    assert set(df.algorithm) == {"evfray", "evfray-fast"}  # the authors' record makes no row of its own
+    # The authors' instructions per step over ours: where both are known, one thread; both are
+    # counted on the same frame (callgrind_size), so every size's row has the same ratio.
     assert row(df, 512, "evfray", 1).ir_vs_authors == pytest.approx(2.0)
-    assert pd.isna(row(df, 1024, "evfray", 1).ir_vs_authors)  # no reference count at 1024
+    assert row(df, 1024, "evfray", 1).ir_vs_authors == pytest.approx(2.0)
     assert pd.isna(row(df, 512, "evfray", 2).ir_vs_authors)
     assert pd.isna(row(df, 512, "evfray-fast", 1).ir_vs_authors)  # ours is missing, with its reason
     yard = 10 * 16 + 20 * 32 + 16 * 512 * 512
@@ -237,3 +239,16 @@ def test_tetcast_bench_runs_case_variants_in_one_process(tmp_path: Path) -> None
     assert len(steps) == 1 and steps.pop() > 0  # the same rays whatever the threads and split
     bad = subprocess.run([str(bench), "--case", "evfray@2:synth:cavity:24"], capture_output=True, text=True, cwd=REPO)
     assert bad.returncode != 0 and "evfray@2" in bad.stderr and "tN" in bad.stderr
+
+
+def test_the_authors_kernel_count_is_missing_with_the_reason_when_their_code_is_not_built(tmp_path: Path) -> None:
+    status = tmp_path / "authors-256.json"
+    status.write_text(json.dumps({"status": "unavailable", "reason": "no authors' source given"}))
+    ours = ir_json(tmp_path / "ir-evfray.json", "evfray", 470.0)
+    out = tmp_path / "blunt-authors.json"
+    performance.run_authors_callgrind(str(status), str(tmp_path), "blunt", 256, ours, str(out), str(tmp_path / "log"))
+    rec = json.loads(out.read_text())
+    assert rec["missing_reason"] == "no authors' source given" and "ir_per_step" not in rec
+    df = performance.build_table(SETTINGS, [bench_json(tmp_path / "blunt-512.json", 512, {"evfray@t1": [0.5]}, 1000)],
+                                 [ours, str(out)], lambda sha: PROV)
+    assert pd.isna(row(df, 512, "evfray", 1).ir_vs_authors)
