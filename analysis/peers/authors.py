@@ -56,6 +56,11 @@ class PeerUnavailable(RuntimeError):
     its rows are marked with this message."""
 
 
+class PeerSourceError(RuntimeError):
+    """A source was given but cannot be used (missing, not git, another commit): an error whatever
+    ``strict`` says, since the user asked for this peer and would otherwise get rows marked absent."""
+
+
 class PeerRunFailed(RuntimeError):
     """One run of the peer crashed, hung past its time limit or wrote no image."""
 
@@ -112,18 +117,18 @@ def _git(source: Path, *args: str) -> subprocess.CompletedProcess:
 
 def check_source(source: str | os.PathLike[str]) -> Path:
     """The source folder if it is a git checkout or repository whose HEAD is the pinned commit;
-    PeerUnavailable naming what is wrong otherwise."""
+    PeerSourceError naming what is wrong otherwise."""
     src = Path(source).expanduser()
     if not src.exists():
-        raise PeerUnavailable(f"authors' source {src} does not exist (set peers.authors.source or "
+        raise PeerSourceError(f"authors' source {src} does not exist (set peers.authors.source or "
                               f"{SOURCE_ENV} to a checkout or mirror of {PUBLIC_REPOSITORY})")
     proc = _git(src, "rev-parse", "HEAD")
     if proc.returncode != 0:
-        raise PeerUnavailable(f"authors' source {src} is not a git checkout or repository, so its commit cannot "
+        raise PeerSourceError(f"authors' source {src} is not a git checkout or repository, so its commit cannot "
                               f"be checked: {(proc.stderr.strip().splitlines() or ['git failed'])[-1]}")
     head = proc.stdout.strip()
     if head != PINNED_COMMIT:
-        raise PeerUnavailable(f"authors' source {src} is at commit {head}, but tetcast's edits and inputs are "
+        raise PeerSourceError(f"authors' source {src} is at commit {head}, but tetcast's edits and inputs are "
                               f"written for commit {PINNED_COMMIT}; check out that commit")
     return src
 

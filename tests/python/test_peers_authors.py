@@ -28,13 +28,13 @@ def test_configured_source_wins_over_the_environment():
     assert authors.source_from("", {}) is None
 
 
-def test_a_missing_source_is_unavailable_with_what_to_do(tmp_path):
-    with pytest.raises(authors.PeerUnavailable, match="does not exist.*PEERS_AUTHORS_SOURCE"):
+def test_a_given_source_that_does_not_exist_is_an_error_with_what_to_do(tmp_path):
+    with pytest.raises(authors.PeerSourceError, match="does not exist.*PEERS_AUTHORS_SOURCE"):
         authors.check_source(tmp_path / "nowhere")
 
 
 def test_a_folder_that_is_not_git_cannot_have_its_commit_checked(tmp_path):
-    with pytest.raises(authors.PeerUnavailable, match="not a git checkout"):
+    with pytest.raises(authors.PeerSourceError, match="not a git checkout"):
         authors.check_source(tmp_path)
 
 
@@ -45,7 +45,7 @@ def test_a_source_at_another_commit_names_both_commits(tmp_path):
     run("add", "main.cc")
     run("-c", "user.name=t", "-c", "user.email=t@t", "commit", "-q", "-m", "x")
     head = subprocess.run(["git", "-C", str(tmp_path), "rev-parse", "HEAD"], capture_output=True, text=True).stdout.strip()
-    with pytest.raises(authors.PeerUnavailable) as e:
+    with pytest.raises(authors.PeerSourceError) as e:
         authors.check_source(tmp_path)
     assert head in str(e.value) and authors.PINNED_COMMIT in str(e.value)
 

@@ -195,3 +195,29 @@ def test_the_vtk_file_tetcast_writes_is_what_vtks_reader_reads(tmp_path):
     cells = vtk_to_numpy(grid.GetCells().GetConnectivityArray()).reshape(-1, 4)
     assert np.array_equal(cells, tets)
     assert set(vtk_to_numpy(grid.GetCellTypes()).tolist()) == {vtk.VTK_TETRA}
+
+
+def test_build_job_skips_an_absent_source_but_refuses_a_wrong_one(tmp_path, monkeypatch):
+    from analysis.peers import authors
+
+    monkeypatch.delenv(authors.SOURCE_ENV, raising=False)
+
+    def no_network(dest):
+        raise authors.PeerUnavailable("no authors' source given and cloning failed (no network)")
+
+    monkeypatch.setattr(authors, "clone_public", no_network)
+    out = tmp_path / "authors-64.json"
+    rounds.build_authors(settings.parse({}), 64, str(tmp_path / "b"), str(tmp_path / "s"), str(out), str(tmp_path / "log"))
+    st = json.loads(out.read_text())
+    assert st["status"] == "unavailable" and "no network" in st["reason"]
+    # Strict: the absent peer is an error.
+    with pytest.raises(authors.PeerUnavailable):
+        rounds.build_authors(settings.parse({"strict": True}), 64, str(tmp_path / "b"), str(tmp_path / "s"),
+                             str(tmp_path / "strict.json"), str(tmp_path / "log"))
+    assert not (tmp_path / "strict.json").exists()
+    # A source that was given but is wrong is an error even when not strict, and writes nothing.
+    wrong = settings.parse({"authors": {"source": str(tmp_path / "typo")}})
+    with pytest.raises(authors.PeerSourceError, match="typo does not exist"):
+        rounds.build_authors(wrong, 64, str(tmp_path / "b"), str(tmp_path / "s"), str(tmp_path / "w.json"),
+                             str(tmp_path / "log"))
+    assert not (tmp_path / "w.json").exists()
