@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import re
 import secrets
 from collections.abc import Iterator
 from pathlib import Path
@@ -19,12 +20,25 @@ def temporary_sibling(path: Path) -> Path:
     return path.with_name(f".{path.stem}.partial-{secrets.token_hex(4)}{path.suffix}")
 
 
+def stale_temporaries(path: Path) -> list[Path]:
+    """Temporaries of ``path`` that a killed job left behind: ``temporary_sibling`` names, and the
+    files a tool derived from one (``.<stem>.partial-<hex><suffix>.out``, Callgrind's ``.out.1``).
+    No other target's temporaries match: the name must continue with ``.partial-`` right after the stem."""
+    pattern = re.compile(rf"^\.{re.escape(path.stem)}\.partial-[0-9a-f]{{8}}{re.escape(path.suffix)}(\..*)?$")
+    if not path.parent.is_dir():
+        return []
+    return sorted(p for p in path.parent.iterdir() if pattern.match(p.name))
+
+
 @contextlib.contextmanager
 def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
     """Yields a temporary path to write; renames it to ``path`` if the block succeeds, removes it
-    if the block raises or leaves no file."""
+    if the block raises or leaves no file. Temporaries of the same target left by a job that was
+    killed (SIGKILL runs no cleanup) are removed first, so a rerun leaves none behind."""
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
+    for stale in stale_temporaries(target):
+        stale.unlink(missing_ok=True)
     tmp = temporary_sibling(target)
     try:
         yield tmp

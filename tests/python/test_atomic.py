@@ -32,3 +32,18 @@ def test_unwritten_temporary_is_an_error(tmp_path: Path) -> None:
         with atomic.atomic_path(tmp_path / "never.txt"):
             pass
     assert not (tmp_path / "never.txt").exists()
+
+
+def test_a_rerun_removes_what_a_killed_job_left_and_nothing_else(tmp_path: Path) -> None:
+    """SIGKILL runs no cleanup: the temporaries of the killed job (and files a tool made from their
+    names, as Valgrind's output beside them) stay until the job runs again."""
+    target = tmp_path / "crosscheck-32.csv"
+    left = [tmp_path / ".crosscheck-32.partial-1f2e3d4c.csv", tmp_path / ".crosscheck-32.partial-0a0b0c0d.csv.out",
+            tmp_path / ".crosscheck-32.partial-0a0b0c0d.csv.out.1"]
+    others = [tmp_path / ".crosscheck-32.callgrind.partial-1f2e3d4c.gz",  # another target's
+              tmp_path / ".crosscheck-320.partial-1f2e3d4c.csv", tmp_path / "crosscheck-32.json"]
+    for p in left + others:
+        p.write_text("x")
+    assert atomic.stale_temporaries(target) == sorted(left)
+    atomic.write_text(target, "done")
+    assert sorted(q.name for q in tmp_path.iterdir()) == sorted(["crosscheck-32.csv"] + [p.name for p in others])
