@@ -144,6 +144,19 @@ TEST(RoundTrip, WritersLeaveNoTemporaryFiles) {
   EXPECT_EQ(names, (std::vector<std::string>{"a.off", "a.tcm"}));
 }
 
+// A writer killed mid-write leaves "<path>.tmp.<pid>"; the next write of the same file removes it
+// when that process is gone, and leaves a live process's temporary (pid 1 is always alive) alone.
+TEST(RoundTrip, AWriteRemovesTheTemporaryOfAKilledWriter) {
+  TempDir dir;
+  const std::string dead = dir.File("a.off.tmp.999999999"), live = dir.File("a.off.tmp.1");
+  const std::string other = dir.File("b.off.tmp.999999999");
+  for (const std::string& p : {dead, live, other}) std::fclose(std::fopen(p.c_str(), "w"));
+  WriteOff(MakeSynthMesh("onetet"), dir.File("a.off"));
+  EXPECT_FALSE(std::filesystem::exists(dead));
+  EXPECT_TRUE(std::filesystem::exists(live));
+  EXPECT_TRUE(std::filesystem::exists(other));  // another file's temporary
+}
+
 // --- OFF variants -------------------------------------------------------------------------------
 
 // Two tets sharing a face; vertex 4 is (1, 1, 1). Scalars 0.5 .. 4.5.
