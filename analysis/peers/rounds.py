@@ -3,7 +3,8 @@ renderers run in alternation, round after round, so that the load of a shared ma
 of them alike; a ratio is then the median of the per-round ratios (``analysis/peers/table.py``).
 
 In each round every participant runs once, in one order in even rounds and in the reverse order in
-odd ones: the authors' program (one process: its seven phases, in CPU time), each VTK mapper (one
+odd ones: the authors' program (one process: its seven phases, in CPU time), the original ZSweep
+(one process of tetcast's driver: its frame in CPU and wall time), each VTK mapper (one
 process rendering ``vtk.frames`` frames: the first, and the median of the later ones, in wall and
 CPU time), and each tetcast renderer (one ``tetcast render`` process: the frame's wall and CPU time
 from its metrics). A participant that is unavailable, crashes, hangs past the time limit or writes
@@ -29,9 +30,9 @@ from typing import Any
 import numpy as np
 
 from analysis.atomic import atomic_path, write_text
-from analysis.peers import authors
+from analysis.peers import authors, zsweep_orig
 from analysis.peers.process import run_measured
-from analysis.peers.settings import AUTHORS, PeerSettings, vtk_peer
+from analysis.peers.settings import AUTHORS, ZSWEEP_ORIG, PeerSettings, vtk_peer
 
 VTK_UNAVAILABLE_EXIT = 4  # analysis/peers/vtk_runner.py: the vtk wheel is not installed
 
@@ -47,6 +48,16 @@ class JobInputs:
     authors_inputs: str  # folder with <dataset>.{off,con,extf,tf,lmt}
     vtk_mesh: str  # results/peers/inputs/<dataset>/<dataset>.vtk
     python: str = sys.executable
+    # The original ZSweep's build record and inputs; empty: beside the authors' (builds/zsweep-orig.json,
+    # the same inputs folder), where the stage's rules put them.
+    zsweep_status: str = ""
+    zsweep_inputs: str = ""
+
+    def zsweep_status_file(self) -> str:
+        return self.zsweep_status or str(Path(self.authors_status).with_name("zsweep-orig.json"))
+
+    def zsweep_input_paths(self) -> dict[str, str]:
+        return zsweep_orig.input_paths(self.zsweep_inputs or self.authors_inputs, self.dataset)
 
 
 def write_png(path: str | os.PathLike[str], rgb: np.ndarray) -> None:
@@ -84,6 +95,21 @@ class AuthorsParticipant(Participant):
         return {"frame_cpu_s": r.frame_cpu_s, "raycast_cpu_s": r.raycast_cpu_s, "phases_ms": list(r.phases_ms),
                 "process_wall_s": r.wall_s, "process_cpu_s": r.cpu_s, "peak_rss_bytes": r.peak_rss_bytes,
                 "visible_faces": r.visible_faces, "_image": r.image}
+
+
+class ZsweepOrigParticipant(Participant):
+    kind = "peer"
+
+    def __init__(self, binary: Path, toff: str, tf: str, size: int, time_limit_s: float):
+        self.name, self.binary, self.toff, self.tf, self.size, self.limit = ZSWEEP_ORIG, binary, toff, tf, size, time_limit_s
+
+    def run_once(self, work: Path, log: str) -> dict[str, Any]:
+        for f in (self.toff, self.tf):
+            if not os.path.exists(f):
+                raise authors.PeerUnavailable(f"no input {f} (the stage's input job did not write it)")
+        r = zsweep_orig.run(self.binary, self.toff, self.tf, self.size, work / "zsweep-orig", self.limit, log)
+        return {"frame_cpu_s": r.frame_cpu_s, "frame_wall_s": r.frame_wall_s, "process_wall_s": r.wall_s,
+                "process_cpu_s": r.cpu_s, "peak_rss_bytes": r.peak_rss_bytes, "_image": r.image}
 
 
 class VtkParticipant(Participant):
@@ -174,9 +200,12 @@ def participants(p: PeerSettings, j: JobInputs) -> tuple[list[Participant], dict
             absent[AUTHORS] = str(e)
     for mapper in p.vtk_mappers_for(j.dataset, j.size, j.threads):
         out.append(VtkParticipant(mapper, j.python, j.vtk_mesh, j.size, j.threads, p.vtk_frames(mapper), p.time_limit_s))
-    zs = "zsweep-orig"
-    absent[zs] = ("no source given (peers.zsweep_orig.source)" if not p.zsweep_orig.source else
-                  "not run: the original ZSweep is an interactive GLUT demo and tetcast has no batch driver for it yet")
+    try:
+        zs = j.zsweep_input_paths()
+        out.append(ZsweepOrigParticipant(zsweep_orig.binary_from_status(j.zsweep_status_file()), zs["toff"], zs["tf"],
+                                         j.size, p.time_limit_s))
+    except authors.PeerUnavailable as e:
+        absent[ZSWEEP_ORIG] = str(e)
     for r in p.renderers:
         out.append(TetcastParticipant(r, j.tetcast, j.mesh, p.scene, j.size, j.threads, p.time_limit_s))
     return out, absent
@@ -225,7 +254,8 @@ def run_job(p: PeerSettings, j: JobInputs, out: str, log: str,
               "participants": [{"name": x.name, "kind": x.kind} for x in who],
               "runs": {k: v for k, v in runs.items() if v}, "absent": absent, "failed": failed,
               "images": image_files, "authors_commit": authors.PINNED_COMMIT,
-              "authors_edits": authors.edits_digest()}
+              "authors_edits": authors.edits_digest(), "zsweep_orig_commit": zsweep_orig.PINNED_COMMIT,
+              "zsweep_orig_edits": zsweep_orig.edits_digest(), "zsweep_orig_differences": list(zsweep_orig.DIFFERENCES)}
     write_text(out, json.dumps(record, indent=2) + "\n")
 
 

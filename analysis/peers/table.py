@@ -9,6 +9,8 @@ One row per (dataset, size, threads, peer, tetcast renderer):
   authors' program measures its phases with ``clock()``, process CPU time, so on one thread it is
   compared with tetcast's frame CPU time (``cpu``); on more threads with tetcast's frame wall time
   (``peer cpu / wall``: the authors' code is single-threaded, so its CPU time is its wall time).
+  The original ZSweep (``zsweep-orig``, single-threaded, its frame timed in process CPU time by
+  tetcast's driver) is compared the same way.
   VTK reports wall time on both sides (``wall``);
 - image agreement with the renderer's image on the same scene (8-bit RGB): the share of pixels
   within 2/255 in every channel, the RMSE over the channels in [0, 1], the pixels lit (some channel
@@ -35,7 +37,7 @@ from matplotlib import ticker
 
 from analysis import figures, tables
 from analysis.peers.rounds import read_png_rgb
-from analysis.peers.settings import AUTHORS
+from analysis.peers.settings import AUTHORS, ZSWEEP_ORIG
 from analysis.provenance import Provenance
 
 LATEX_COLUMNS = ("dataset", "size", "threads", "peer", "peer_frame_s", "renderer", "frame_s", "ratio_median",
@@ -44,7 +46,7 @@ WITHIN = 2  # 8-bit levels
 
 
 def ratio_basis(peer: str, threads: int) -> str:
-    if peer == AUTHORS:
+    if peer in (AUTHORS, ZSWEEP_ORIG):  # both single-threaded, timed in process CPU time
         return "cpu" if threads == 1 else "peer cpu / wall"
     return "wall"
 
@@ -133,6 +135,9 @@ def build_table(records: Sequence[str], reference_images: dict[tuple[str, int], 
                     row["peer_first_frame_s"] = median([r.get("first_wall_s") for r in peer_runs])
                 if peer == AUTHORS:
                     row["peer_version"] = f"{rec.get('authors_commit', '')[:12]} + edits {rec.get('authors_edits', '')}"
+                elif peer == ZSWEEP_ORIG:
+                    row["peer_version"] = (f"{rec.get('zsweep_orig_commit', '')[:12]} + edits and driver "
+                                           f"{rec.get('zsweep_orig_edits', '')}")
                 elif peer_runs:
                     row["peer_version"] = f"VTK {peer_runs[0].get('vtk_version')}"
                 ours_failed = rec.get("failed", {}).get(renderer)
@@ -202,7 +207,7 @@ def figure(df: pd.DataFrame, stem: str) -> None:
         ax.yaxis.set_minor_formatter(ticker.FuncFormatter(minor_label))
         ax.set_title(f"{ds}, {threads} thread{'s' if threads > 1 else ''}", fontsize=10)
         ax.set_xlabel("pixels")
-        ax.set_ylabel("frame s (wall; authors: CPU)")
+        ax.set_ylabel("frame s (wall; authors, zsweep-orig: CPU)")
         if not series:
             ax.text(0.5, 0.5, "no measurement", ha="center", va="center", transform=ax.transAxes)
     for ax in flat[len(keys):]:

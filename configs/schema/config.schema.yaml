@@ -463,7 +463,7 @@ properties:
         additionalProperties: false
         default: {}
         properties:
-          source: {type: [string, "null"], default: null, description: "a checkout of the original ZSweep research code"}
+          source: {type: [string, "null"], default: null, description: "a checkout or bare git mirror of the original ZSweep research code at its pinned commit (else $PEERS_ZSWEEP_SOURCE)"}
 
 $defs:
   algorithm:
