@@ -56,6 +56,12 @@ def data_dir() -> Path:
     return Path(env) if env else (REPO.parent / "shared" / "datasets")
 
 
+def data_required() -> bool:
+    """True when a missing dataset must fail the gate (TETCAST_REQUIRE_DATA=1, set by CI, which has
+    the data): there a skipped case would let a slowdown on the real mesh through unnoticed."""
+    return os.environ.get("TETCAST_REQUIRE_DATA", "") not in ("", "0")
+
+
 def load_cases(workloads: Path, only: list[str] | None = None) -> tuple[list[Case], list[str], dict]:
     """The cases of the workload file and notices for meshes that are not available here."""
     spec = yaml.safe_load(workloads.read_text())
@@ -172,7 +178,10 @@ def main(argv: list[str] | None = None) -> int:
 
     cases, notices, spec = load_cases(args.workloads, args.only)
     for n in notices:
-        print(f"perf-gate: notice: {n}", file=sys.stderr)
+        print(f"perf-gate: {'error' if data_required() else 'notice'}: {n}", file=sys.stderr)
+    if notices and data_required():
+        print("perf-gate: FAILED: TETCAST_REQUIRE_DATA is set and a workload's dataset is missing", file=sys.stderr)
+        return 1
     if not cases:
         print("perf-gate: no case to run", file=sys.stderr)
         return 1

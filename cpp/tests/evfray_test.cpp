@@ -172,7 +172,7 @@ TEST(evfray, TestePerRunCrossingCountsEqualEvfRays) {
 TEST(evfray, TesteFrameCountsEqualEvfRaysAndTheImageIsWrong) {
   std::vector<std::pair<std::string, Mesh>> meshes;
   for (const std::string name : {"torus", "cshape", "delaunay"}) meshes.emplace_back(name, MakeSynthMesh(name));
-  if (const std::string spx = testing::DataFile("spx/spx.vtk"); !spx.empty()) meshes.emplace_back("spx", LoadMesh(spx));
+  if (const std::string spx = testing::OptionalDataFile("spx/spx.vtk"); !spx.empty()) meshes.emplace_back("spx", LoadMesh(spx));
   for (const auto& [name, mesh] : meshes)
     for (const std::string threads : {"1", "2"}) {
       const Scene scene = SyntheticScene(128, "threads: " + threads + "\n");
@@ -320,7 +320,7 @@ TEST(evfray, OtherStrategiesOnTheAlignedGrid) {
 TEST(evfray, FourThreadsAgreeWithOne) {
   std::vector<std::pair<std::string, Mesh>> meshes;
   for (const std::string name : {"torus", "cavity"}) meshes.emplace_back(name, MakeSynthMesh(name));
-  if (const std::string spx = testing::DataFile("spx/spx.vtk"); !spx.empty()) meshes.emplace_back("spx", LoadMesh(spx));
+  if (const std::string spx = testing::OptionalDataFile("spx/spx.vtk"); !spx.empty()) meshes.emplace_back("spx", LoadMesh(spx));
   for (const auto& [name, mesh] : meshes) {
     const Scene one = SyntheticScene(160);
     const Scene four = SyntheticScene(160, "threads: 4\n");

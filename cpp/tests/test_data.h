@@ -21,12 +21,35 @@ inline std::string DataFile(const std::string& rel) {
   return std::filesystem::exists(p) ? p : "";
 }
 
+// True when a missing dataset must fail the test instead of skipping it: TETCAST_REQUIRE_DATA=1,
+// which CI sets (.ci/run), since CI has the data and a skip there would hide a test that never ran.
+// Anything else (unset, empty, "0") keeps the skip for users without the datasets.
+inline bool DataRequired() {
+  const char* env = std::getenv("TETCAST_REQUIRE_DATA");
+  return env && *env && std::string(env) != "0";
+}
+
+inline std::string MissingDataMessage(const std::string& rel) {
+  return "dataset file " + rel + " not found under " + DataDir() + "; set TETCAST_DATA_DIR" +
+         (DataRequired() ? " (TETCAST_REQUIRE_DATA is set: a missing dataset is a failure)" : "");
+}
+
+// For a test that adds a dataset to its synthetic meshes when it is there: "" when it is absent,
+// and then a failure (the test still runs its other meshes) when datasets are required.
+inline std::string OptionalDataFile(const std::string& rel) {
+  const std::string p = DataFile(rel);
+  if (p.empty() && DataRequired()) ADD_FAILURE() << MissingDataMessage(rel);
+  return p;
+}
+
 // Skips the current test with a notice when a dataset file is absent (a machine without
-// ../shared); everything else in the suite still runs.
-#define TETCAST_REQUIRE_DATA(var, rel)                                                   \
-  const std::string var = ::tetcast::testing::DataFile(rel);                            \
-  if (var.empty()) GTEST_SKIP() << "dataset file " << (rel) << " not found under "       \
-                                << ::tetcast::testing::DataDir() << "; set TETCAST_DATA_DIR"
+// ../shared); everything else in the suite still runs. Fails it instead when datasets are required.
+#define TETCAST_REQUIRE_DATA(var, rel)                                                         \
+  const std::string var = ::tetcast::testing::DataFile(rel);                                  \
+  if (var.empty()) {                                                                          \
+    if (::tetcast::testing::DataRequired()) GTEST_FAIL() << ::tetcast::testing::MissingDataMessage(rel); \
+    GTEST_SKIP() << ::tetcast::testing::MissingDataMessage(rel);                              \
+  }
 
 // A scratch directory unique to the test, removed at the end.
 class TempDir {

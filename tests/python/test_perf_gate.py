@@ -42,6 +42,24 @@ def test_estimated_cycles_formula():
     assert perf_gate.estimated_cycles(t) == 150 + 35 + 105
 
 
+def test_a_missing_dataset_skips_its_cases_unless_data_is_required(tmp_path, monkeypatch):
+    workloads = tmp_path / "w.yaml"
+    workloads.write_text("size: 8\nmeshes: {absent: absent/mesh.vtk, synth-cavity: 'synth:cavity'}\n"
+                         "algorithms: [bunyk]\nthreshold_percent: 2.0\ncache: {}\n")
+    monkeypatch.setenv("TETCAST_DATA_DIR", str(tmp_path / "no-data"))
+    cases, notices, _ = perf_gate.load_cases(workloads)
+    assert [c.dataset for c in cases] == ["synth-cavity"] and len(notices) == 1 and "absent" in notices[0]
+    # Without the flag the gate would go on to measure the synthetic case; with it, it stops first,
+    # before running anything (no tetcast binary is needed to see that).
+    monkeypatch.setenv("TETCAST_REQUIRE_DATA", "1")
+    assert perf_gate.data_required()
+    assert perf_gate.main(["check", "--workloads", str(workloads), "--tetcast", str(tmp_path / "none")]) == 1
+    monkeypatch.setenv("TETCAST_REQUIRE_DATA", "0")
+    assert not perf_gate.data_required()
+    monkeypatch.delenv("TETCAST_REQUIRE_DATA")
+    assert not perf_gate.data_required()
+
+
 @pytest.mark.skipif(shutil.which("valgrind") is None, reason="valgrind is not installed")
 def test_gate_fails_on_injected_slowdown_and_passes_unchanged(tmp_path, monkeypatch):
     if not INJECT_BIN.exists():
