@@ -41,8 +41,12 @@ const std::vector<StabilityCase>& StabilityCases() {
        "camera: {direction: [0, 0, -1], up: [0, 1, 0], framing: peer}\nimage: {width: 121, height: 121}\n"
        "extinction_scale: 3\n",
        false},
+      // Opacities of about 1e-12, far below the 0.01 that counts a pixel as covered: the reference
+      // covers nothing by design, and agreeing means staying as clear (the unit tests check that
+      // the rays are there and the image is nearly, not exactly, clear).
       {"extinction-near-zero", "extinction 1e-12: almost transparent", "synth:box",
-       std::string(kOblique) + "transfer_function: {points: [[0, 1, 1, 1, 1e-12], [1, 0, 0, 1, 1e-12]]}\n", true},
+       std::string(kOblique) + "transfer_function: {points: [[0, 1, 1, 1, 1e-12], [1, 0, 0, 1, 1e-12]]}\n", true, 1,
+       false, /*reference_empty=*/true},
       {"extinction-huge", "extinction 1e6: saturates within one cell", "synth:box",
        std::string(kOblique) + "transfer_function: {points: [[0, 1, 1, 1, 1e6], [1, 0, 0, 1, 1e6]]}\n", true},
       // tau * length overflows to infinity in every cell (1e6 per unit times a scale of 1e300):
@@ -52,10 +56,14 @@ const std::vector<StabilityCase>& StabilityCases() {
        "camera: {azimuth: 25, elevation: 35}\nimage: {width: 96, height: 96}\nextinction_scale: 1e300\n"
        "integrator: psi\ntransfer_function: {points: [[0, 1, 1, 1, 1e6], [1, 0, 0, 1, 1e6]]}\n",
        true},
-      {"constant-field", "constant scalar", "synth:cube", kOblique, true},
+      // A constant field normalises to t = 0 everywhere (render/frame_input.cpp), where the default
+      // rainbow is clear: the transfer function here has extinction at t = 0, so that the case
+      // renders something to agree on (with the rainbow, every renderer agreed on an empty image).
+      {"constant-field", "constant scalar", "synth:cube",
+       std::string(kOblique) + "transfer_function: {points: [[0, 1, 0.5, 0.25, 2], [1, 0, 0, 1, 8]]}\n", true},
       {"outside-view", "mesh entirely outside the image", "synth:box",
        "camera: {azimuth: 25, elevation: 35, center: [50, 50, 50], zoom: 20}\nimage: {width: 64, height: 64}\n",
-       true},
+       true, 1, false, /*reference_empty=*/true},
       {"one-tet", "a single tetrahedron", "synth:onetet", kOblique, true},
       // The single pixel looks at the bounding-box centre; on the box grid that is a vertex (a
       // degenerate ray), so this case uses the irregular Delaunay mesh.
@@ -70,8 +78,9 @@ const std::vector<StabilityCase>& StabilityCases() {
   return cases;
 }
 
-bool MeetsAgreement(const ImageError& e) {
-  return e.rmse < 0.5 / 255 && e.frac_over_2 <= 0.001 && e.lost == 0;
+bool MeetsAgreement(const ImageError& e, bool reference_empty) {
+  const bool covers_as_declared = reference_empty ? e.covered_by_reference == 0 : e.covered_by_reference > 0;
+  return covers_as_declared && e.rmse < 0.5 / 255 && e.frac_over_2 <= 0.001 && e.lost == 0;
 }
 
 namespace {
@@ -160,10 +169,12 @@ StabilityResult RunStabilityCase(const StabilityCase& c, const std::string& algo
     r.rays_lost = got.stats.rays_lost;
     r.degenerate_events = got.stats.DegenerateTotal();
     r.face_crossings = got.stats.face_crossings;
+    if (const auto it = got.stats.degenerate.find("step_bound"); it != got.stats.degenerate.end())
+      r.step_bounded = it->second;
     r.frame_seconds = got.seconds;
     r.bytes_total = got.bytes;
     r.error = CompareImages(got.image, *ref, scene.background);
-    r.agrees = MeetsAgreement(r.error);
+    r.agrees = MeetsAgreement(r.error, c.reference_empty);
   } catch (const RefusedError& e) {
     r.refused = true;
     r.failure = e.what();

@@ -26,6 +26,11 @@ struct StabilityCase {
   // Too large for the unit tests (seconds to minutes, gigabytes): run by `tetcast stability`
   // (the workflow's stability table) only.
   bool large = false;
+  // True where the reference covers no pixel (opacity above 0.01 nowhere) by design: the mesh is
+  // outside the view, or nearly transparent. Agreement there means the renderer leaves the image
+  // as clear as the reference does; anywhere else a reference that covers nothing is a broken case
+  // (it would let every renderer agree trivially), so agreement requires it to cover some pixel.
+  bool reference_empty = false;
 };
 
 const std::vector<StabilityCase>& StabilityCases();
@@ -36,6 +41,7 @@ struct StabilityResult {
   bool refused = false;  // the memory estimate exceeded the limit: not rendered, not a failure
   std::string failure;  // exception message when not completed (the refusal's message when refused)
   uint64_t rays = 0, rays_lost = 0, degenerate_events = 0, face_crossings = 0;
+  uint64_t step_bounded = 0;  // walks abandoned at the step bound (degenerate["step_bound"])
   ImageError error;
   double frame_seconds = 0;
   std::size_t bytes_total = 0;          // tracked bytes (ledger peak), without the frame buffer
@@ -57,8 +63,9 @@ StabilityResult RunStabilityCase(const StabilityCase& c, const std::string& algo
 // Mean of each block x block square of pixels (partial blocks at the right and bottom edges).
 Image BlockMeans(const Image& image, int block);
 
-// The agreement criteria (RMSE < 0.5/255, >= 99.9% within 2/255, no covered pixel left empty).
-bool MeetsAgreement(const ImageError& e);
+// The agreement criteria (RMSE < 0.5/255, >= 99.9% within 2/255, no covered pixel left empty),
+// and the reference covers some pixel, or none where the case declares it empty.
+bool MeetsAgreement(const ImageError& e, bool reference_empty);
 
 std::string StabilityCsvHeader();
 std::string StabilityCsvRow(const StabilityResult& r);
