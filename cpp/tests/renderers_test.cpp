@@ -1,10 +1,12 @@
 // Every registered renderer against analytic answers and against the reference renderer.
 //
 // The suites are parameterized over the registry, so a renderer added to it is tested here
-// without further code. `evfray-teste` renders a wrong image on purpose and is checked elsewhere.
+// without further code. `evfray-teste` renders a wrong image on purpose and is checked elsewhere;
+// the reference itself is in the analytic suites (it cannot be compared with itself).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -49,8 +51,18 @@ Scene AxisScene(int size, double tau, const std::string& extra = "") {
 
 class EveryRenderer : public ::testing::TestWithParam<std::string> {};
 
+// The analytic answers hold for the reference too: it is the yardstick of every agreement test,
+// so it is checked against the exact opacity itself, at every integrator, like the others.
+class EveryRendererAndReference : public ::testing::TestWithParam<std::string> {};
+
+std::vector<std::string> RenderersAndReference() {
+  std::vector<std::string> names = {"reference"};
+  for (const std::string& n : RenderersUnderTest()) names.push_back(n);
+  return names;
+}
+
 // A homogeneous slab seen face-on: every pixel inside its footprint has opacity 1 - exp(-tau L).
-TEST_P(EveryRenderer, HomogeneousSlabHasAnalyticOpacity) {
+TEST_P(EveryRendererAndReference, HomogeneousSlabHasAnalyticOpacity) {
   const Mesh slab = MakeSynthMesh("slab");  // 4 x 4 x 0.5, constant scalar
   for (const std::string integ : {"thesis", "linear", "psi"}) {
     const Scene scene = AxisScene(64, 1.3, "integrator: " + integ + "\n");
@@ -78,34 +90,37 @@ TEST_P(EveryRenderer, HomogeneousSlabHasAnalyticOpacity) {
   }
 }
 
-// A unit cube of constant scalar seen obliquely: the opacity follows the chord length of each ray.
-TEST_P(EveryRenderer, ObliqueCubeFollowsChordLength) {
+// A unit cube of constant scalar seen obliquely: the opacity follows the chord length of each ray,
+// with every integrator (a constant scalar makes each of them exact).
+TEST_P(EveryRendererAndReference, ObliqueCubeFollowsChordLength) {
   const Mesh cube = MakeSynthMesh("cube");
-  const Scene scene = SceneFromYaml(
-      "camera: {azimuth: 33, elevation: 21, margin: 0.05}\nimage: {width: 48, height: 48}\n"
-      "transfer_function: {points: [[0, 1, 1, 1, 2.0], [1, 1, 1, 1, 2.0]]}\nlength_unit: world\n"
-      "termination_opacity: 1\n",
-      "cube-scene");
-  const RenderResult r = RenderMesh(GetParam(), cube, scene);
-  const auto integrator = MakeIntegrator(scene.integrator, scene.tf, "t");
-  const View view = MakeFrameInput(scene, cube, *integrator).view;
-  int checked = 0;
-  for (int y = 0; y < 48; ++y)
-    for (int x = 0; x < 48; ++x) {
-      // Chord of the ray through the pixel with the box [0, 1]^3 (slab method).
-      const Vec3 o = view.ToWorld({double(x), double(y), -10}), d = view.forward;
-      double t0 = -1e300, t1 = 1e300;
-      for (int k = 0; k < 3; ++k) {
-        const double a = (0 - o[k]) / d[k], b = (1 - o[k]) / d[k];
-        t0 = std::max(t0, std::min(a, b));
-        t1 = std::min(t1, std::max(a, b));
+  for (const std::string integ : {"thesis", "linear", "psi"}) {
+    const Scene scene = SceneFromYaml(
+        "camera: {azimuth: 33, elevation: 21, margin: 0.05}\nimage: {width: 48, height: 48}\n"
+        "transfer_function: {points: [[0, 1, 1, 1, 2.0], [1, 1, 1, 1, 2.0]]}\nlength_unit: world\n"
+        "termination_opacity: 1\nintegrator: " + integ + "\n",
+        "cube-scene");
+    const RenderResult r = RenderMesh(GetParam(), cube, scene);
+    const auto integrator = MakeIntegrator(scene.integrator, scene.tf, "t");
+    const View view = MakeFrameInput(scene, cube, *integrator).view;
+    int checked = 0;
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 48; ++x) {
+        // Chord of the ray through the pixel with the box [0, 1]^3 (slab method).
+        const Vec3 o = view.ToWorld({double(x), double(y), -10}), d = view.forward;
+        double t0 = -1e300, t1 = 1e300;
+        for (int k = 0; k < 3; ++k) {
+          const double a = (0 - o[k]) / d[k], b = (1 - o[k]) / d[k];
+          t0 = std::max(t0, std::min(a, b));
+          t1 = std::min(t1, std::max(a, b));
+        }
+        const double chord = std::max(0.0, t1 - t0);
+        if (chord < 1e-3 && chord > 0) continue;  // grazing the silhouette: coverage is a tie-break
+        EXPECT_NEAR(r.image.At(x, y).a, 1 - std::exp(-2.0 * chord), 5e-6) << integ << " pixel " << x << "," << y;
+        checked += chord > 0;
       }
-      const double chord = std::max(0.0, t1 - t0);
-      if (chord < 1e-3 && chord > 0) continue;  // grazing the silhouette: coverage is a tie-break
-      EXPECT_NEAR(r.image.At(x, y).a, 1 - std::exp(-2.0 * chord), 5e-6) << "pixel " << x << "," << y;
-      checked += chord > 0;
-    }
-  EXPECT_GT(checked, 48 * 48 / 3) << "the cube must cover a good part of the image";
+    EXPECT_GT(checked, 48 * 48 / 3) << "the cube must cover a good part of the image";
+  }
 }
 
 // Agreement with the reference on the synthetic meshes: holes, non-convex parts, irregular cells.
@@ -140,8 +155,24 @@ TEST_P(EveryRenderer, ReentryIsCompositedInDepthOrder) {
   }
 }
 
+// What a published algorithm is known to get wrong on the aligned grid below, with its default
+// (published) degenerate strategy: the pixels off by more than 2/255 and the rays lost, measured.
+// Only Bunyk is here: as published it does not resolve degenerate rays (ALGORITHMS.md, "Known
+// weakness: some degenerate cases are not resolved (pixels go missing)"). A ray that reaches a
+// vertex or an edge of the grid with no face plane strictly beyond it has nowhere to go and is
+// lost, and each lost ray is one wrong pixel. Every other renderer resolves these rays (Use-sets,
+// perturbation, or no walk at all in ZSweep) and must agree with the reference.
+struct KnownDegenerateFailure {
+  uint64_t bad_pixels, rays_lost;
+};
+const std::map<std::string, KnownDegenerateFailure>& PublishedDegenerateFailures() {
+  static const std::map<std::string, KnownDegenerateFailure> known = {{"bunyk", {2736, 2736}}};
+  return known;
+}
+
 // Rays exactly through vertices and along edges (an axis-aligned grid seen along an axis, with
-// pixel centres on the grid lines): no crash, no endless walk, the events counted.
+// pixel centres on the grid lines): no crash, no endless walk, the events counted, and the image
+// right except for a published algorithm's known, pinned failure.
 TEST_P(EveryRenderer, DegenerateRaysTerminateAndAreCounted) {
   const Mesh mesh = MakeSynthMesh("aligned");  // 6 x 6 x 6 unit cubes
   const Scene scene = SceneFromYaml(
@@ -152,12 +183,18 @@ TEST_P(EveryRenderer, DegenerateRaysTerminateAndAreCounted) {
   const RenderResult got = RenderMesh(GetParam(), mesh, scene);
   EXPECT_GT(got.stats.rays, 10000u);
   EXPECT_GT(got.stats.DegenerateTotal(), 0u) << "this view must produce degenerate events";
-  const ImageError e = CompareImages(got.image, ref.image, scene.background);
-  RecordProperty("bad_pixels_over_2", std::to_string(e.frac_over_2 * e.pixels));
-  RecordProperty("rays_lost", std::to_string(got.stats.rays_lost));
+  const auto& known = PublishedDegenerateFailures();
+  if (const auto it = known.find(GetParam()); it != known.end()) {
+    ExpectAgreement(got, ref, scene, "aligned grid, published strategy", it->second.bad_pixels);
+    EXPECT_EQ(got.stats.rays_lost, it->second.rays_lost);
+  } else {
+    ExpectAgreement(got, ref, scene, "aligned grid");
+    EXPECT_EQ(got.stats.rays_lost, 0u);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Registry, EveryRenderer, ::testing::ValuesIn(RenderersUnderTest()), ParamName);
+INSTANTIATE_TEST_SUITE_P(Registry, EveryRendererAndReference, ::testing::ValuesIn(RenderersAndReference()), ParamName);
 
 // The public datasets at 128 to 256 pixels.
 class EveryRendererOnDatasets : public ::testing::TestWithParam<std::string> {};
