@@ -296,8 +296,10 @@ TEST(evfray, PerturbationResolvesTheAlignedGridWithoutLosingRays) {
   }
 }
 
-// The other strategies on the same grid, for the record: "none" takes the computed signs, which
-// on exact ties decide nothing, so those rays are lost; "useset" searches the Use-sets.
+// The other strategies on the same grid: "none" takes the computed signs, which on exact ties
+// decide nothing, so those rays are lost (not EVF-Ray's published choice: recorded only, its
+// image is not a claim); "useset" searches the Use-sets, which resolves every vertex and edge hit
+// here, so its image must agree with the reference and no ray may be lost.
 TEST(evfray, OtherStrategiesOnTheAlignedGrid) {
   const Mesh mesh = MakeSynthMesh("aligned");
   const RenderResult none = RenderMesh("evfray", mesh, AlignedScene("degenerate: none\n"));
@@ -307,11 +309,13 @@ TEST(evfray, OtherStrategiesOnTheAlignedGrid) {
   const Scene us = AlignedScene("degenerate: useset\n");
   const RenderResult ref = RenderMesh("reference", mesh, us);
   const RenderResult useset = RenderMesh("evfray", mesh, us);
-  EXPECT_GT(Get(useset.stats.degenerate, "useset_resolved"), 0u);
+  EXPECT_GT(Get(useset.stats.degenerate, "useset_resolved"), 1000u);
   EXPECT_EQ(Get(useset.stats.degenerate, "step_bound"), 0u);
-  RecordProperty("useset_rays_lost", std::to_string(useset.stats.rays_lost));
-  const ImageError e = CompareImages(useset.image, ref.image, us.background);
-  RecordProperty("useset_bad_pixels_over_2", std::to_string(e.frac_over_2 * e.pixels));
+  // (useset_failed is not a failure here: it counts rays that reach the grid's back face at a
+  // vertex or an edge, where no tet continues them because they leave the mesh.)
+  EXPECT_EQ(useset.stats.rays_lost, 0u);
+  EXPECT_EQ(useset.stats.rays, ref.stats.rays);
+  ExpectAgreement(useset, ref, us, "aligned grid, useset");
 }
 
 // With threads, visible-face groups are handed out dynamically and each worker has its own
