@@ -1,13 +1,18 @@
-// Hardware counters through PAPI's low-level API (the high-level API switches itself off after
-// its first error). Availability is probed at run time: on a machine without counters (this one:
-// a VM whose perf_event component is disabled) every event is recorded as missing with PAPI's
-// own reason, and the run goes on. Built without PAPI, the reason says so.
+// Hardware counters for a frame. Availability is probed at run time: on a machine without counters
+// (this one: a VM whose perf_event component is disabled) every event is recorded as missing with
+// the source's own reason, and the run goes on. Built without PAPI, the reason says so.
+//
+// The values come from a CounterSource (measure/counter_source.h): PAPI by default, a fake in the
+// tests, so that the path that reads values and records failures is tested on any machine.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "measure/counter_source.h"
 
 namespace tetcast {
 
@@ -17,7 +22,8 @@ class PapiCounters {
   // instructions, branch mispredictions.
   static const std::vector<std::string>& EventNames();
 
-  PapiCounters();
+  PapiCounters();  // PAPI (measure/papi_counter_source.h)
+  explicit PapiCounters(std::unique_ptr<CounterSource> source);
   ~PapiCounters();
   PapiCounters(const PapiCounters&) = delete;
   PapiCounters& operator=(const PapiCounters&) = delete;
@@ -36,8 +42,11 @@ class PapiCounters {
     std::string missing_reason;
     long long value = 0;
   };
+  // A failed start or stop: no value is trustworthy, every event is missing for that reason.
+  void LoseAll(const std::string& reason);
+
+  std::unique_ptr<CounterSource> source_;
   std::vector<Event> events_;
-  int event_set_ = -1;
   bool running_ = false;
   bool available_ = false;
   std::string reason_;
