@@ -58,6 +58,10 @@ INSTANTIATE_TEST_SUITE_P(Registry, MemoryEstimateOf, ::testing::ValuesIn(Availab
 
 // evfray-fast keeps no per-frame copy of the mesh (vertices transformed in place, no face
 // parameters): its estimate counts only the visible-face list, so it stays close to what it tracks.
+// Close means within 2.5 times here: besides the frame buffer, the estimate keeps room for the
+// side lists of re-entering rays (one in four covered pixels, at the heap cost of each), which
+// this convex mesh never uses (the estimate is 2.1 times the tracked bytes here; it was within 2
+// while the side lists were counted at the runs' own bytes, below what they take from the heap).
 TEST(MemoryEstimate, EvfRayFastCountsOnlyItsVisibleFacesPerFrame) {
   const Mesh mesh = MakeSynthMesh("delaunay");
   const Scene scene = SceneFromYaml("camera: {azimuth: 25, elevation: 35}\nimage: {width: 256, height: 256}\n");
@@ -75,7 +79,7 @@ TEST(MemoryEstimate, EvfRayFastCountsOnlyItsVisibleFacesPerFrame) {
   EXPECT_GE(e.frame_mesh, r->Memory().Peak("visible_faces"));
   const std::size_t actual = r->Memory().TotalPeak() + image.Bytes();
   EXPECT_GE(e.Total(), actual) << e.Describe();
-  EXPECT_LE(e.Total(), 2 * actual) << e.Describe();
+  EXPECT_LE(e.Total(), 5 * actual / 2) << e.Describe();
 }
 
 TEST(MemoryEstimate, FootprintIsTheProjectedRectangleAndNothingOutsideTheView) {

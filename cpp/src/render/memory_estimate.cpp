@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "core/error.h"
 #include "render/evfray_fast_model.h"
@@ -61,6 +63,19 @@ std::size_t Mul(double per_pixel, std::size_t pixels) {
   return static_cast<std::size_t>(std::ceil(per_pixel * static_cast<double>(pixels)));
 }
 
+// A heap block as glibc's malloc hands it out for `bytes`: an 8-byte header, 16-byte granules,
+// 32 bytes at least.
+constexpr std::size_t HeapBlock(std::size_t bytes) { return std::max<std::size_t>(32, (bytes + 8 + 15) / 16 * 16); }
+
+// What one pixel with two runs costs RunCompositor's side lists (render/run_compositor.h): its
+// hash-map node (the next pointer and the key with its vector), the vector's block of two runs,
+// and three bucket pointers (about one per element, and the old array beside the new one while
+// the map rehashes).
+constexpr std::size_t SpilledPixelHeapBytes() {
+  using Node = std::pair<const uint32_t, std::vector<RunCompositor::Run>>;
+  return HeapBlock(sizeof(void*) + sizeof(Node)) + HeapBlock(2 * sizeof(RunCompositor::Run)) + 3 * sizeof(void*);
+}
+
 template <typename Real>
 MemoryEstimate PixelTerms(const std::string& a, const RendererOptions& o, const ScreenFootprint& f) {
   MemoryEstimate e;
@@ -71,25 +86,32 @@ MemoryEstimate PixelTerms(const std::string& a, const RendererOptions& o, const 
     // (about its area / 64 plus its perimeter's tiles): at most a few per tet-layer and tile.
     e.frame_pixels = Mul(4.0 / 64, px) + Mul(4.0 * depth * 4 / 64, cov);
   } else if (a == "bunyk" || a == "meray" || a == "emeray") {
-    // Per-pixel list offsets over the footprint (a pixel wider each way, render/pixel_entry_lists.h);
-    // the entries of the visible boundary faces (entry faces: one per boundary layer a ray enters;
-    // two layers allowed for), and never more than the front faces of all cells cover (the sum of
-    // their silhouettes: one tet's is about half its bounding rectangle).
+    // Per-pixel list offsets over the lists' footprint, plus the closing one
+    // (render/pixel_entry_lists.h). That footprint runs from floor(lo) - 1 to ceil(hi) + 1 on each
+    // axis, less than hi - lo + 5 pixels, while MeasureFootprint counts at least hi - lo - 1 pixel
+    // centres: up to 5 more columns and rows than the footprint here (a single tet at 512 x 512 had
+    // 4 more of each: with one more each way the estimate was 5 KiB below its lists). The entries
+    // of the visible boundary faces (entry faces: one per boundary layer a ray enters; two layers
+    // allowed for), and never more than the front faces of all cells cover (the sum of their
+    // silhouettes: one tet's is about half its bounding rectangle).
     const double entries = std::min(2.0, std::max(f.depth_complexity, 0.0));
-    const std::size_t offsets = cov ? std::min(px, (f.footprint_width + 2) * (f.footprint_height + 2)) : 0;
+    const std::size_t offsets = cov ? std::min(px, (f.footprint_width + 5) * (f.footprint_height + 5)) + 1 : 0;
     e.frame_pixels = Mul(sizeof(uint32_t), offsets) + Mul(entries * sizeof(PixelEntry<Real>), cov);
   } else if (a == "vfray" || a == "evfray" || a == "evfray-teste" || a == "evfray-fast") {
     // Ray flags (VF-Ray 1 bit, EVF-Ray 4 bits) per pixel; the run compositor's start depths
     // (4 B) for the 64 x 64 tiles the footprint touches (a tile more each way, as it need not be
     // aligned), a tile pointer per tile of the image; re-entering rays' side lists for up to one
-    // in four covered pixels.
+    // in four covered pixels, at what they take from the heap (SpilledPixelHeapBytes), not the
+    // runs alone: the ledger's 48 B per pixel of two runs is 40% of it, and on the cavity at
+    // 512 x 512 (a fifth of its pixels re-enter) the frame's RSS grew to 1.12 (VF-Ray) to 1.18
+    // (evfray-fast) times the estimate that counted the runs alone.
     const double flags = a == "vfray" ? 1.0 / 8 : 0.5;
     const std::size_t tiles_x =
         f.footprint_width ? std::min((f.footprint_width + 63) / 64 + 1, (f.image_width + 63) / 64) : 0;
     const std::size_t tiles_y =
         f.footprint_height ? std::min((f.footprint_height + 63) / 64 + 1, (f.image_height + 63) / 64) : 0;
     e.frame_pixels = Mul(flags + sizeof(float*) / 4096.0, px) + tiles_x * tiles_y * 64 * 64 * sizeof(float) +
-                     Mul(0.25 * 2 * (sizeof(RunCompositor::Run) + 4), cov);
+                     Mul(0.25 * SpilledPixelHeapBytes(), cov);
     if (a == "evfray-teste") e.frame_pixels += Mul(2.0 * sizeof(uint32_t), px);  // per-pixel crossing counts
     if (o.threads > 1 && a == "vfray") e.frame_pixels += Mul(4.0 * depth / 16, cov);  // tile bins
   } else if (a == "zsweep") {
