@@ -52,8 +52,7 @@ bool NearTriangle(const Vec3& a, const Vec3& b, const Vec3& c, double px, double
 // that is the bound, reached by a frame where no ray terminates early. The projections are taken
 // closed, with 1e-3 pixel of margin: rays exactly through vertices and edges count for every tet
 // there, and the renderers' float screen coordinates are good to about 1e-5 pixel here. A walk
-// abandoned at the step bound may have gone anywhere before: it adds the bound. (The previous
-// bound, 100000 steps for every ray, allowed any walk at all.)
+// abandoned at the step bound may have gone anywhere before: it adds the bound.
 struct CrossingBound {
   uint64_t along_rays = 0;  // sum over tets of the pixels their projections hold
   long max_steps = 0;
