@@ -1,7 +1,7 @@
 """Image error of a rendering against a reference, from the float32 RGBA arrays ``tetcast render
 --npy`` writes (colour already composited over the scene's background, alpha kept).
 
-The definitions are those of the C++ correctness tests (cpp/src/render/image_compare.cpp), so that
+The definitions are those of the C++ correctness tests (cpp/src/render/frame/image_compare.cpp), so that
 the accuracy table and the stability table measure the same thing:
   rmse        over the three colour channels of every pixel, in [0, 1]
   max_error   the largest channel difference

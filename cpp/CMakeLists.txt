@@ -101,11 +101,11 @@ if(TETCAST_APPS)
   target_link_libraries(tetcast PRIVATE tetcast_cli)
   # The perf gate's self-test binary (make build-perfinject, not built by default): the CLI with
   # bunyk's and the reference renderer's sources compiled again with TETCAST_PERF_INJECTION, so that
-  # TETCAST_INJECT_SLOWDOWN=N adds work to their inner loops (render/perf_injection.h). Those two
+  # TETCAST_INJECT_SLOWDOWN=N adds work to their inner loops (render/frame/perf_injection.h). Those two
   # objects come before libtetcast_core.a on the link line, so the archive's own copies are never
   # pulled in. Everything else is shared with tetcast: no second build of the whole tree.
-  add_executable(tetcast-perfinject EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/src/render/bunyk.cpp
-                                                    ${CMAKE_CURRENT_SOURCE_DIR}/src/render/reference.cpp)
+  add_executable(tetcast-perfinject EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/src/render/bunyk/bunyk.cpp
+                                                    ${CMAKE_CURRENT_SOURCE_DIR}/src/render/reference/reference.cpp)
   target_compile_definitions(tetcast-perfinject PRIVATE TETCAST_PERF_INJECTION=1)
   target_link_libraries(tetcast-perfinject PRIVATE tetcast_cli)
   # bin/tetcast.mesh-code: what the workflow's mesh jobs depend on (cmake/mesh_code_stamp.cmake).

@@ -15,8 +15,8 @@
 #include "integrate/psi_integrator.h"
 #include "mesh/synth.h"
 #include "mesh/topology.h"
-#include "render/evfray_fast_model.h"
-#include "render/evfray_fast_segment.h"
+#include "render/evfray_fast/evfray_fast_model.h"
+#include "render/evfray_fast/evfray_fast_segment.h"
 #include "render_test_util.h"
 
 namespace tetcast {

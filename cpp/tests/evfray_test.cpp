@@ -14,7 +14,7 @@
 #include "mesh/structured_grid.h"
 #include "mesh/synth.h"
 #include "mesh/validate.h"
-#include "render/evfray_kernel.h"
+#include "render/vf/evfray_kernel.h"
 #include "render_test_util.h"
 #include "test_data.h"
 

@@ -4,7 +4,7 @@
 
 #include "core/parallel.h"
 #include "mesh/synth.h"
-#include "render/run_compositor.h"
+#include "render/frame/run_compositor.h"
 #include "render_test_util.h"
 
 namespace tetcast {

@@ -28,7 +28,7 @@
 #include "mesh/validate.h"
 #include "file_helpers.h"
 #include "plot3d_writer.h"
-#include "render/mixed_cells.h"
+#include "render/frame/mixed_cells.h"
 #include "render_test_util.h"
 #include "test_data.h"
 

@@ -1,10 +1,10 @@
-// The frame-memory estimate (render/memory_estimate.h): an upper bound of what a frame really
+// The frame-memory estimate (render/frame/memory_estimate.h): an upper bound of what a frame really
 // tracks plus its frame buffer, not far above it; the limit refuses before allocating.
 #include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "mesh/synth.h"
-#include "render/memory_estimate.h"
+#include "render/frame/memory_estimate.h"
 #include "render_test_util.h"
 #include "stability/stability_cases.h"
 

@@ -10,9 +10,9 @@
 
 #include "mesh/synth.h"
 #include "mesh/topology.h"
-#include "render/face_params.h"
-#include "render/pixel_entry_lists.h"
-#include "render/screen_vertex.h"
+#include "render/frame/face_params.h"
+#include "render/frame/pixel_entry_lists.h"
+#include "render/frame/screen_vertex.h"
 #include "render_test_util.h"
 
 namespace tetcast {

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "integrate/integrator.h"
-#include "render/image_compare.h"
-#include "render/registry.h"
+#include "render/frame/image_compare.h"
+#include "render/frame/registry.h"
 #include "scene/scene.h"
 
 namespace tetcast::testing {

@@ -6,7 +6,7 @@
 
 #include "core/error.h"
 #include "mesh/synth.h"
-#include "render/renderer.h"
+#include "render/frame/renderer.h"
 #include "scene/scene.h"
 #include "test_data.h"
 

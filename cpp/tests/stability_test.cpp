@@ -3,7 +3,7 @@
 // The full table (which renderer and option fails where) is written by `tetcast stability`.
 #include <gtest/gtest.h>
 
-#include "render/registry.h"
+#include "render/frame/registry.h"
 #include "stability/stability_cases.h"
 
 namespace tetcast {

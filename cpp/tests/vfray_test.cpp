@@ -15,7 +15,7 @@
 #include "mesh/structured_grid.h"
 #include "mesh/synth.h"
 #include "mesh/topology.h"
-#include "render/vfray.h"
+#include "render/vf/vfray.h"
 #include "render_test_util.h"
 #include "test_data.h"
 

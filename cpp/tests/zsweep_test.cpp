@@ -10,7 +10,7 @@
 #include "io/plot3d.h"
 #include "mesh/structured_grid.h"
 #include "mesh/synth.h"
-#include "render/zsweep.h"
+#include "render/zsweep/zsweep.h"
 #include "render_test_util.h"
 #include "test_data.h"
 

@@ -31,7 +31,7 @@ def test_the_stamp_follows_the_mesh_code_only(tmp_path: Path) -> None:
     (src / "src/io/binary_mesh.cpp").write_text("int format;\n")
     (src / "src/io/image_io.cpp").write_text("int png;\n")
     (src / "src/core/build_info.cpp").write_text("int commit;\n")
-    (src / "src/render/evfray.cpp").write_text("int render;\n")
+    (src / "src/render/vf/evfray.cpp").write_text("int render;\n")
     (src / "apps/tetcast/cmd_mesh.cpp").write_text("int cmd;\n")
     out = tmp_path / "tetcast.mesh-code"
     first = _stamp(src, out)
@@ -42,7 +42,7 @@ def test_the_stamp_follows_the_mesh_code_only(tmp_path: Path) -> None:
     os.utime(out, (1_000_000, 1_000_000))
     assert _stamp(src, out) == first and out.stat().st_mtime == 1_000_000
     # a renderer, an image writer or the commit: the meshes stand
-    (src / "src/render/evfray.cpp").write_text("int render2;\n")
+    (src / "src/render/vf/evfray.cpp").write_text("int render2;\n")
     (src / "src/io/image_io.cpp").write_text("int png2;\n")
     (src / "src/core/build_info.cpp").write_text("int commit2;\n")
     assert _stamp(src, out) == first and out.stat().st_mtime == 1_000_000

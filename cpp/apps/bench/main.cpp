@@ -27,7 +27,7 @@
 #include "core/error.h"
 #include "io/mesh_io.h"
 #include "measure/metrics.h"
-#include "render/registry.h"
+#include "render/frame/registry.h"
 
 namespace tetcast {
 namespace {

@@ -14,8 +14,8 @@
 #include "measure/papi_counters.h"
 #include "measure/process_memory.h"
 #include "measure/stopwatch.h"
-#include "render/memory_estimate.h"
-#include "render/registry.h"
+#include "render/frame/memory_estimate.h"
+#include "render/frame/registry.h"
 
 namespace tetcast::cli {
 namespace {

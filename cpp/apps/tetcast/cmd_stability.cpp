@@ -7,8 +7,8 @@
 
 #include "commands.h"
 #include "core/atomic_file.h"
-#include "render/memory_estimate.h"
-#include "render/registry.h"
+#include "render/frame/memory_estimate.h"
+#include "render/frame/registry.h"
 #include "stability/stability_cases.h"
 
 namespace tetcast::cli {

@@ -6,7 +6,7 @@
 #include <array>
 #include <string>
 
-#include "render/image.h"
+#include "render/frame/image.h"
 
 namespace tetcast {
 

@@ -6,7 +6,7 @@
 
 #include "measure/memory_ledger.h"
 #include "mesh/mesh.h"
-#include "render/frame_stats.h"
+#include "render/frame/frame_stats.h"
 #include "scene/scene.h"
 
 namespace tetcast {

@@ -51,7 +51,7 @@ struct Scene {
   double termination_opacity = 0.998;  // 1 disables early ray termination
   Precision precision = Precision::kFloat;
   DegenerateStrategy degenerate = DegenerateStrategy::kDefault;
-  double degenerate_epsilon = 0;     // barycentric; 0: the precision's default (render/traversal.h)
+  double degenerate_epsilon = 0;     // barycentric; 0: the precision's default (render/frame/traversal.h)
   Quantize quantize = Quantize::kRound;
   int threads = 1;
   WorkSplit work_split = WorkSplit::kVisibleFaces;  // work_split.mode

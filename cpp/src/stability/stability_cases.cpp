@@ -10,8 +10,8 @@
 #include "measure/process_memory.h"
 #include "measure/stopwatch.h"
 #include "mesh/synth.h"
-#include "render/memory_estimate.h"
-#include "render/registry.h"
+#include "render/frame/memory_estimate.h"
+#include "render/frame/registry.h"
 #include "scene/scene.h"
 
 namespace tetcast {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "render/image_compare.h"
+#include "render/frame/image_compare.h"
 
 namespace tetcast {
 
@@ -39,7 +39,7 @@ struct StabilityResult {
   ImageError error;
   double frame_seconds = 0;
   std::size_t bytes_total = 0;          // tracked bytes (ledger peak), without the frame buffer
-  std::size_t estimate_bytes = 0;       // render/memory_estimate.h, frame buffer included
+  std::size_t estimate_bytes = 0;       // render/frame/memory_estimate.h, frame buffer included
   std::size_t memory_limit = 0;
   std::size_t peak_rss_bytes = 0;       // the process's peak RSS during the frame (reset before it)
   int compare_block = 1;
