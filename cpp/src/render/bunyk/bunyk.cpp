@@ -232,4 +232,9 @@ std::unique_ptr<Renderer> MakeBunykRenderer(const RendererOptions& o) {
   return std::make_unique<BunykRenderer<float>>(o);
 }
 
+FrameBytes BunykFrameBytes(const RendererOptions& o, const ScreenFootprint& f, const MemoryLedger& prepared) {
+  return {MeshFrameBytes(prepared), o.precision == Precision::kDouble ? PixelEntryListsFrameBytes<double>(f)
+                                                                       : PixelEntryListsFrameBytes<float>(f)};
+}
+
 }  // namespace tetcast

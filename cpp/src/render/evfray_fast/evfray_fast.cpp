@@ -41,6 +41,7 @@
 #include "render/evfray_fast/evfray_fast_model.h"
 #include "render/evfray_fast/evfray_fast_segment.h"
 #include "render/frame/face_raster.h"
+#include "render/frame/frame_memory_model.h"
 #include "render/frame/ray_accumulator.h"
 #include "render/frame/renderer.h"
 #include "render/frame/screen_vertex.h"
@@ -438,6 +439,15 @@ std::unique_ptr<Renderer> MakeEvfRayFastRenderer(const RendererOptions& o) {
   if (o.face_subset > 0) throw RefusedError("evfray-fast does not implement the visible-face subset study");
   if (o.precision == Precision::kDouble) return std::make_unique<evffast::EvfRayFastRenderer<double>>(o);
   return std::make_unique<evffast::EvfRayFastRenderer<float>>(o);
+}
+
+// The vertices are transformed in place (vert_list is part of `prepared`) and no face parameters
+// are kept: the only per-frame structure sized by the mesh is the list of visible faces, an index
+// per boundary face at most (the general bound was 2.5x its tracked bytes on post at 512). Per
+// pixel: EVF-Ray's four bits of ray flags and the run compositor.
+FrameBytes EvfRayFastFrameBytes(const RendererOptions&, const ScreenFootprint& f, const MemoryLedger& prepared) {
+  return {prepared.Peak("boundary_faces") / sizeof(evffast::BoundaryFace) * sizeof(uint32_t),
+          RunCompositorFrameBytes(f, 0.5)};
 }
 
 }  // namespace tetcast

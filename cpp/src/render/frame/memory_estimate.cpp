@@ -1,18 +1,16 @@
 #include "render/frame/memory_estimate.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "core/error.h"
-#include "render/evfray_fast/evfray_fast_model.h"
-#include "render/frame/pixel_entry_lists.h"
-#include "render/frame/ray_accumulator.h"
-#include "render/frame/run_compositor.h"
-#include "render/zsweep/sorted_pixel_lists.h"
+#include "render/frame/registry.h"
 
 namespace tetcast {
 
@@ -55,74 +53,15 @@ ScreenFootprint MeasureFootprint(const Mesh& mesh, const View& view) {
   return f;
 }
 
-namespace {
-
-std::size_t Mul(double per_pixel, std::size_t pixels) {
-  return static_cast<std::size_t>(std::ceil(per_pixel * static_cast<double>(pixels)));
-}
-
-template <typename Real>
-MemoryEstimate PixelTerms(const std::string& a, const RendererOptions& o, const ScreenFootprint& f) {
-  MemoryEstimate e;
-  const std::size_t px = f.image_pixels, cov = f.footprint_pixels;
-  const double depth = std::max(1.0, f.depth_complexity);
-  if (a == "reference") {
-    // 8x8 tile index: offsets per tile, and each tet in every tile its bounding box touches
-    // (about its area / 64 plus its perimeter's tiles): at most a few per tet-layer and tile.
-    e.frame_pixels = Mul(4.0 / 64, px) + Mul(4.0 * depth * 4 / 64, cov);
-  } else if (a == "bunyk" || a == "meray" || a == "emeray") {
-    // Per-pixel list offsets over the footprint (a pixel wider each way, render/frame/pixel_entry_lists.h);
-    // the entries of the visible boundary faces (entry faces: one per boundary layer a ray enters;
-    // two layers allowed for), and never more than the front faces of all cells cover (the sum of
-    // their silhouettes: one tet's is about half its bounding rectangle).
-    const double entries = std::min(2.0, std::max(f.depth_complexity, 0.0));
-    const std::size_t offsets = cov ? std::min(px, (f.footprint_width + 2) * (f.footprint_height + 2)) : 0;
-    e.frame_pixels = Mul(sizeof(uint32_t), offsets) + Mul(entries * sizeof(PixelEntry<Real>), cov);
-  } else if (a == "vfray" || a == "evfray" || a == "evfray-teste" || a == "evfray-fast") {
-    // Ray flags (VF-Ray 1 bit, EVF-Ray 4 bits) per pixel; the run compositor's start depths
-    // (4 B) for the 64 x 64 tiles the footprint touches (a tile more each way, as it need not be
-    // aligned), a tile pointer per tile of the image; re-entering rays' side lists for up to one
-    // in four covered pixels.
-    const double flags = a == "vfray" ? 1.0 / 8 : 0.5;
-    const std::size_t tiles_x =
-        f.footprint_width ? std::min((f.footprint_width + 63) / 64 + 1, (f.image_width + 63) / 64) : 0;
-    const std::size_t tiles_y =
-        f.footprint_height ? std::min((f.footprint_height + 63) / 64 + 1, (f.image_height + 63) / 64) : 0;
-    e.frame_pixels = Mul(flags + sizeof(float*) / 4096.0, px) + tiles_x * tiles_y * 64 * 64 * sizeof(float) +
-                     Mul(0.25 * 2 * (sizeof(RunCompositor::Run) + 4), cov);
-    if (a == "evfray-teste") e.frame_pixels += Mul(2.0 * sizeof(uint32_t), px);  // per-pixel crossing counts
-    if (o.threads > 1 && a == "vfray") e.frame_pixels += Mul(4.0 * depth / 16, cov);  // tile bins
-  } else if (a == "zsweep") {
-    // Double accumulators and a state byte per pixel, the lists' ends, and the pooled list
-    // entries: the faces projected ahead of the sweep, at most a ray's faces (tets crossed + 2).
-    using Lists = SortedPixelLists<Real>;
-    e.frame_pixels = Mul(sizeof(RayAccumulator) + 1 + 2 * sizeof(uint32_t), px) +  // + head and tail
-                     Mul((depth + 2) * sizeof(typename Lists::Entry), cov);
-  } else {
-    // An unknown renderer: assume the heaviest per-pixel model (ZSweep's) rather than none.
-    return PixelTerms<Real>("zsweep", o, f);
-  }
-  return e;
-}
-
-}  // namespace
-
 MemoryEstimate EstimateFrameMemory(const std::string& algorithm, const RendererOptions& options,
                                    const MemoryLedger& prepared, const Mesh& mesh, const View& view, bool npy,
                                    bool png) {
   const ScreenFootprint f = MeasureFootprint(mesh, view);
-  MemoryEstimate e = options.precision == Precision::kDouble ? PixelTerms<double>(algorithm, options, f)
-                                                             : PixelTerms<float>(algorithm, options, f);
+  const FrameBytes frame = RendererNamed(algorithm).frame_memory(options, f, prepared);
+  MemoryEstimate e;
   e.prepared = prepared.TotalPeak();
-  // Per-frame structures sized by the mesh (transformed vertices, visible faces, face parameters,
-  // sorted vertices) are at most about twice the view-independent ones (Bunyk's face parameters
-  // in double precision come closest).
-  e.frame_mesh = 2 * e.prepared;
-  // evfray-fast transforms its vertices in place (vert_list is part of `prepared`) and keeps no
-  // face parameters: its only per-frame mesh structure is the list of visible faces, an index per
-  // boundary face at most. (The general bound above was 2.5x its tracked bytes on post at 512.)
-  if (algorithm == "evfray-fast")
-    e.frame_mesh = prepared.Peak("boundary_faces") / sizeof(evffast::BoundaryFace) * sizeof(uint32_t);
+  e.frame_mesh = frame.frame_mesh;
+  e.frame_pixels = frame.frame_pixels;
   e.framebuffer = f.image_pixels * sizeof(Pixel);
   // WriteNpy builds the float array and then the file's bytes; WritePng an 8-bit copy and its encoding.
   e.outputs = (npy ? 2 * f.image_pixels * 4 * sizeof(float) : 0) + (png ? f.image_pixels * 8 : 0);

@@ -2,7 +2,8 @@
 // request is refused above (exit code 3, "refused") instead of being killed by the kernel.
 //
 // The estimate is made after Renderer::Prepare, so the view-independent structures are known
-// exactly (the ledger); the frame's part is modelled per renderer from the sizes of its per-pixel
+// exactly (the ledger); the frame's part is modelled per renderer (the model its registry entry
+// names, render/frame/frame_memory_model.h) from the sizes of its per-pixel
 // records: the whole-image arrays (frame buffer, per-pixel offsets, flags, compositor depths,
 // accumulators) times the image's pixels, plus the lists whose length grows with the covered
 // pixels times the mesh's depth complexity (faces a ray crosses), both measured from the projected
@@ -15,17 +16,10 @@
 
 #include "measure/memory_ledger.h"
 #include "mesh/mesh.h"
+#include "render/frame/frame_memory_model.h"
 #include "render/frame/renderer.h"
 
 namespace tetcast {
-
-// What the mesh looks like on screen, for the per-pixel terms.
-struct ScreenFootprint {
-  std::size_t image_width = 0, image_height = 0, image_pixels = 0;
-  std::size_t footprint_pixels = 0;  // pixels inside the mesh's projected bounding rectangle
-  std::size_t footprint_width = 0, footprint_height = 0;  // that rectangle's columns and rows
-  double depth_complexity = 0;       // tets crossed per footprint pixel (sum of tet projected areas / footprint)
-};
 
 ScreenFootprint MeasureFootprint(const Mesh& mesh, const View& view);
 
@@ -40,6 +34,7 @@ struct MemoryEstimate {
 };
 
 // `prepared`: the renderer's ledger after Prepare. `npy`/`png`: the outputs that will be written.
+// Throws InputError for an algorithm the registry does not know.
 MemoryEstimate EstimateFrameMemory(const std::string& algorithm, const RendererOptions& options,
                                    const MemoryLedger& prepared, const Mesh& mesh, const View& view, bool npy = false,
                                    bool png = false);

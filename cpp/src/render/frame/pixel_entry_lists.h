@@ -16,6 +16,7 @@
 #include "mesh/topology.h"
 #include "render/frame/face_params.h"
 #include "render/frame/face_raster.h"
+#include "render/frame/frame_memory_model.h"
 
 namespace tetcast {
 
@@ -102,6 +103,18 @@ void BuildPixelEntryLists(const std::vector<uint32_t>& faces, int width, int hei
   for (std::size_t p = 0; p < npix; ++p)
     std::sort(out.entries.begin() + out.offsets[p], out.entries.begin() + out.offsets[p + 1],
               [](const PixelEntry<Real>& a, const PixelEntry<Real>& b) { return a.z < b.z; });
+}
+
+// The lists' bytes in a frame, for the memory estimate: the offsets over the footprint (a pixel
+// wider each way) and the entries of the visible boundary faces (entry faces: one per boundary
+// layer a ray enters; two layers allowed for), never more than the front faces of all cells
+// cover (the sum of their silhouettes: one tet's is about half its bounding rectangle).
+template <typename Real>
+std::size_t PixelEntryListsFrameBytes(const ScreenFootprint& f) {
+  const double entries = std::min(2.0, std::max(f.depth_complexity, 0.0));
+  const std::size_t offsets =
+      f.footprint_pixels ? std::min(f.image_pixels, (f.footprint_width + 2) * (f.footprint_height + 2)) : 0;
+  return BytesPerPixel(sizeof(uint32_t), offsets) + BytesPerPixel(entries * sizeof(PixelEntry<Real>), f.footprint_pixels);
 }
 
 }  // namespace tetcast

@@ -23,6 +23,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "render/frame/frame_memory_model.h"
 #include "render/frame/image.h"
 #include "render/frame/ray_accumulator.h"
 
@@ -157,5 +158,19 @@ class RunCompositor {
   std::mutex spill_mutex_;
   std::size_t spilled_runs_ = 0, peak_spilled_runs_ = 0;
 };
+
+// A frame's compositor bytes for the memory estimate, with the renderer's own ray flags
+// (`flag_bytes` per image pixel, rounded up together with the tile pointers): the start depths
+// (4 B) for the 64 x 64 tiles the footprint touches (a tile more each way, as it need not be
+// aligned), a tile pointer per tile of the image, and re-entering rays' side lists for up to one
+// in four covered pixels.
+inline std::size_t RunCompositorFrameBytes(const ScreenFootprint& f, double flag_bytes) {
+  const std::size_t tiles_x =
+      f.footprint_width ? std::min((f.footprint_width + 63) / 64 + 1, (f.image_width + 63) / 64) : 0;
+  const std::size_t tiles_y =
+      f.footprint_height ? std::min((f.footprint_height + 63) / 64 + 1, (f.image_height + 63) / 64) : 0;
+  return BytesPerPixel(flag_bytes + sizeof(float*) / 4096.0, f.image_pixels) + tiles_x * tiles_y * 64 * 64 * sizeof(float) +
+         BytesPerPixel(0.25 * 2 * (sizeof(RunCompositor::Run) + 4), f.footprint_pixels);
+}
 
 }  // namespace tetcast

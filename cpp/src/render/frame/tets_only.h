@@ -4,18 +4,31 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "mesh/mesh.h"
+#include "render/frame/registry.h"
 
 namespace tetcast {
+
+// "a, b or c": the registered renderers that render hexahedra.
+inline std::string HexCapableRenderers() {
+  std::vector<std::string> names;
+  for (const RendererInfo& r : Renderers())
+    if (r.renders_hexahedra) names.push_back(r.name);
+  std::string list;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    list += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  return list;
+}
 
 inline void RefuseHexahedra(const Mesh& mesh, const std::string& algorithm, const std::string& why) {
   if (mesh.hexes.empty()) return;
   const std::string name = mesh.source.empty() ? std::string("(unnamed mesh)") : mesh.source;
   throw RefusedError(algorithm + ": mesh '" + name + "' has " + std::to_string(mesh.NumHexes()) +
                      " hexahedra, and " + why +
-                     ". Render it with meray, emeray, vfray, zsweep or reference, or split it into tets: "
+                     ". Render it with " + HexCapableRenderers() + ", or split it into tets: "
                      "`tetcast mesh convert " + name + " --split-hexes -o OUT.tcm` (12 tets around each hex's "
                      "centre), or for a PLOT3D grid `tetcast mesh plot3d GRID Q --cells tets` (the thesis's "
                      "5 tets per hex)");

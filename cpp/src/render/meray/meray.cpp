@@ -154,4 +154,11 @@ std::unique_ptr<Renderer> MakeMeRayRenderer(const RendererOptions& o) {
   }, [o] { return MakeMeRayMixedRenderer(o); });
 }
 
+// ME-Ray's and EME-Ray's frame: the per-pixel entry lists (the faces ME-Ray creates are part of
+// the bound on the structures sized by the mesh).
+FrameBytes MeRayFrameBytes(const RendererOptions& o, const ScreenFootprint& f, const MemoryLedger& prepared) {
+  return {MeshFrameBytes(prepared), o.precision == Precision::kDouble ? PixelEntryListsFrameBytes<double>(f)
+                                                                       : PixelEntryListsFrameBytes<float>(f)};
+}
+
 }  // namespace tetcast

@@ -27,6 +27,7 @@
 #include "core/parallel.h"
 #include "mesh/hex.h"
 #include "mesh/topology.h"
+#include "render/frame/frame_memory_model.h"
 #include "render/frame/perf_injection.h"
 #include "render/frame/ray_accumulator.h"
 #include "render/frame/renderer.h"
@@ -284,6 +285,14 @@ class ReferenceRenderer final : public Renderer {
 
 std::unique_ptr<Renderer> MakeReferenceRenderer(const RendererOptions& o) {
   return std::make_unique<ReferenceRenderer>(o);
+}
+
+// The 8x8 tile index: offsets per tile, and each tet in every tile its bounding box touches
+// (about its area / 64 plus its perimeter's tiles): at most a few per tet-layer and tile.
+FrameBytes ReferenceFrameBytes(const RendererOptions&, const ScreenFootprint& f, const MemoryLedger& prepared) {
+  const double depth = std::max(1.0, f.depth_complexity);
+  return {MeshFrameBytes(prepared),
+          BytesPerPixel(4.0 / 64, f.image_pixels) + BytesPerPixel(4.0 * depth * 4 / 64, f.footprint_pixels)};
 }
 
 }  // namespace tetcast

@@ -68,4 +68,9 @@ std::unique_ptr<Renderer> MakeEvfRayRenderer(const RendererOptions& o) {
   return std::make_unique<EvfRayRenderer<float>>(o);
 }
 
+// Four bits of ray flags per pixel and the run compositor.
+FrameBytes EvfRayFrameBytes(const RendererOptions&, const ScreenFootprint& f, const MemoryLedger& prepared) {
+  return {MeshFrameBytes(prepared), RunCompositorFrameBytes(f, 0.5)};
+}
+
 }  // namespace tetcast

@@ -92,4 +92,10 @@ std::unique_ptr<Renderer> MakeEvfRayTesteRenderer(const RendererOptions& o) {
   return std::make_unique<EvfRayTesteRenderer<float>>(o);
 }
 
+// EVF-Ray's frame and the crossing counts of the calibration (about two per pixel).
+FrameBytes EvfRayTesteFrameBytes(const RendererOptions&, const ScreenFootprint& f, const MemoryLedger& prepared) {
+  return {MeshFrameBytes(prepared),
+          RunCompositorFrameBytes(f, 0.5) + BytesPerPixel(2.0 * sizeof(uint32_t), f.image_pixels)};
+}
+
 }  // namespace tetcast

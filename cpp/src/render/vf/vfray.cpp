@@ -575,4 +575,11 @@ std::unique_ptr<Renderer> MakeVfRayRenderer(const RendererOptions& o) {
   return MakeVfRayRenderer(o, VfRayOptions{});
 }
 
+// One ray flag bit per pixel and the run compositor; on several threads the tile bins.
+FrameBytes VfRayFrameBytes(const RendererOptions& o, const ScreenFootprint& f, const MemoryLedger& prepared) {
+  FrameBytes b{MeshFrameBytes(prepared), RunCompositorFrameBytes(f, 1.0 / 8)};
+  if (o.threads > 1) b.frame_pixels += BytesPerPixel(4.0 * std::max(1.0, f.depth_complexity) / 16, f.footprint_pixels);
+  return b;
+}
+
 }  // namespace tetcast

@@ -65,6 +65,7 @@
 #include "mesh/topology.h"
 #include "render/frame/face_params.h"
 #include "render/frame/face_raster.h"
+#include "render/frame/frame_memory_model.h"
 #include "render/frame/ray_accumulator.h"
 #include "render/frame/renderer.h"
 #include "render/zsweep/sorted_pixel_lists.h"
@@ -411,5 +412,24 @@ std::unique_ptr<Renderer> MakeZSweepRenderer(const RendererOptions& o, const ZSw
 }
 
 std::unique_ptr<Renderer> MakeZSweepRenderer(const RendererOptions& o) { return MakeZSweepRenderer(o, {}); }
+
+namespace {
+
+// Double accumulators and a state byte per pixel, the lists' head and tail, and the pooled list
+// entries: the faces projected ahead of the sweep, at most a ray's faces (tets crossed + 2).
+template <typename Real>
+std::size_t ZSweepPixelBytes(const ScreenFootprint& f) {
+  using Lists = SortedPixelLists<Real>;
+  const double depth = std::max(1.0, f.depth_complexity);
+  return BytesPerPixel(sizeof(RayAccumulator) + 1 + 2 * sizeof(uint32_t), f.image_pixels) +
+         BytesPerPixel((depth + 2) * sizeof(typename Lists::Entry), f.footprint_pixels);
+}
+
+}  // namespace
+
+FrameBytes ZSweepFrameBytes(const RendererOptions& o, const ScreenFootprint& f, const MemoryLedger& prepared) {
+  return {MeshFrameBytes(prepared),
+          o.precision == Precision::kDouble ? ZSweepPixelBytes<double>(f) : ZSweepPixelBytes<float>(f)};
+}
 
 }  // namespace tetcast
