@@ -25,7 +25,7 @@ def _stamp(src: Path, out: Path, flags: str = "-O3") -> str:
 @pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake is not installed")
 def test_the_stamp_follows_the_mesh_code_only(tmp_path: Path) -> None:
     src = tmp_path / "cpp"
-    for d in ("src/mesh", "src/io", "src/core", "src/render", "apps/tetcast"):
+    for d in ("src/mesh", "src/io", "src/core", "src/render/vf", "apps/tetcast"):
         (src / d).mkdir(parents=True)
     (src / "src/mesh/refine.cpp").write_text("int refine;\n")
     (src / "src/io/binary_mesh.cpp").write_text("int format;\n")
