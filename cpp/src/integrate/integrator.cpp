@@ -7,8 +7,6 @@
 
 namespace tetcast {
 
-std::vector<std::string> IntegratorNames() { return {"thesis", "linear", "psi"}; }
-
 std::unique_ptr<Integrator> MakeIntegrator(const IntegratorSpec& spec, const TransferFunction& tf,
                                            const std::string& context) {
   if (spec.name == "thesis") return std::make_unique<ThesisIntegrator>(tf);

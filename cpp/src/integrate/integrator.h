@@ -15,19 +15,13 @@
 #include <string>
 #include <vector>
 
+#include "scene/integrator_spec.h"
 #include "scene/transfer_function.h"
 
 namespace tetcast {
 
 struct SegmentColor {
   double r = 0, g = 0, b = 0, a = 0;  // premultiplied by a
-};
-
-struct IntegratorSpec {
-  std::string name = "thesis";  // thesis | linear | psi
-  int psi_table_size = 512;
-  bool psi_nearest = false;        // nearest-entry lookup (as the authors' code) instead of bilinear
-  bool psi_split_at_breakpoints = false;
 };
 
 class Integrator {
@@ -49,6 +43,5 @@ class Integrator {
 // Throws InputError (naming `context`) for an unknown name or a bad table size.
 std::unique_ptr<Integrator> MakeIntegrator(const IntegratorSpec& spec, const TransferFunction& tf,
                                            const std::string& context);
-std::vector<std::string> IntegratorNames();
 
 }  // namespace tetcast

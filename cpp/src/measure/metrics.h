@@ -4,9 +4,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "measure/frame_stats.h"
 #include "measure/memory_ledger.h"
 #include "mesh/mesh.h"
-#include "render/frame/frame_stats.h"
 #include "scene/scene.h"
 
 namespace tetcast {

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "integrate/integrator.h"
 #include "scene/camera.h"
+#include "scene/integrator_spec.h"
 #include "scene/transfer_function.h"
 
 namespace tetcast {

@@ -11,9 +11,9 @@
 #include <string>
 
 #include "integrate/integrator.h"
+#include "measure/frame_stats.h"
 #include "measure/memory_ledger.h"
 #include "mesh/mesh.h"
-#include "render/frame/frame_stats.h"
 #include "render/frame/image.h"
 #include "scene/camera.h"
 #include "scene/scene.h"
