@@ -15,7 +15,7 @@
 
 #include "measure/process_memory.h"
 #include "mesh/synth.h"
-#include "render/memory_estimate.h"
+#include "render/frame/memory_estimate.h"
 #include "render_test_util.h"
 #include "stability/stability_cases.h"
 

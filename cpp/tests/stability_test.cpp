@@ -8,7 +8,7 @@
 
 #include "integrate/integrator.h"
 #include "mesh/synth.h"
-#include "render/registry.h"
+#include "render/frame/registry.h"
 #include "render_test_util.h"
 #include "scene/scene.h"
 #include "stability/stability_cases.h"

@@ -25,13 +25,13 @@ def _stamp(src: Path, out: Path, flags: str = "-O3") -> str:
 @pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake is not installed")
 def test_the_stamp_follows_the_mesh_code_only(tmp_path: Path) -> None:
     src = tmp_path / "cpp"
-    for d in ("src/mesh", "src/io", "src/core", "src/render", "apps/tetcast"):
+    for d in ("src/mesh", "src/io", "src/core", "src/render/vf", "apps/tetcast"):
         (src / d).mkdir(parents=True)
     (src / "src/mesh/refine.cpp").write_text("int refine;\n")
     (src / "src/io/binary_mesh.cpp").write_text("int format;\n")
     (src / "src/io/image_io.cpp").write_text("int png;\n")
     (src / "src/core/build_info.cpp").write_text("int commit;\n")
-    (src / "src/render/evfray.cpp").write_text("int render;\n")
+    (src / "src/render/vf/evfray.cpp").write_text("int render;\n")
     (src / "apps/tetcast/cmd_mesh.cpp").write_text("int cmd;\n")
     out = tmp_path / "tetcast.mesh-code"
     first = _stamp(src, out)
@@ -42,7 +42,7 @@ def test_the_stamp_follows_the_mesh_code_only(tmp_path: Path) -> None:
     os.utime(out, (1_000_000, 1_000_000))
     assert _stamp(src, out) == first and out.stat().st_mtime == 1_000_000
     # a renderer, an image writer or the commit: the meshes stand
-    (src / "src/render/evfray.cpp").write_text("int render2;\n")
+    (src / "src/render/vf/evfray.cpp").write_text("int render2;\n")
     (src / "src/io/image_io.cpp").write_text("int png2;\n")
     (src / "src/core/build_info.cpp").write_text("int commit2;\n")
     assert _stamp(src, out) == first and out.stat().st_mtime == 1_000_000
