@@ -13,7 +13,9 @@ synthetic: []
 tables: []
 accuracy:
   datasets: [blunt, post, spx2]
-  algorithms: [bunyk, meray, emeray, vfray, evfray, zsweep]
+  # evfray-fast resolves degenerate rays by symbolic perturbation only, so the degenerate options
+  # below leave it out: its default row is its one strategy.
+  algorithms: [bunyk, meray, emeray, vfray, evfray, evfray-fast, zsweep]
   size: 512
   repetitions: 3
   # Each option is the scene's defaults (float, thesis integrator, the algorithm's own degenerate

@@ -221,3 +221,16 @@ def test_figure_is_written_for_a_table_with_missing_rows(tmp_path: Path) -> None
     pdf, png = tmp_path / "f.pdf", tmp_path / "f.png"
     accuracy_figure.plot_pareto(df, str(pdf), str(png))
     assert pdf.read_bytes()[:4] == b"%PDF" and png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_the_shipped_study_times_evfray_fast_on_every_option_it_does_not_refuse() -> None:
+    """The fastest renderer belongs in the speed-accuracy study; it refuses only the degenerate-ray
+    strategies other than its symbolic perturbation, so those options must leave it out."""
+    import yaml
+
+    config = yaml.safe_load((Path(__file__).parents[2] / "configs" / "accuracy.yaml").read_text(encoding="utf-8"))
+    s = accuracy.parse_settings(config["accuracy"], config["datasets"], config.get("synthetic", []))
+    assert "evfray-fast" in s.algorithms
+    options = {o for m, a, o in ((m, a, o.name) for m, a, o in s.cases()) if a == "evfray-fast"}
+    assert {"default", "double", "linear", "psi"} <= options
+    assert not options & {"degenerate-none", "useset"}
