@@ -213,10 +213,10 @@ def figure_job(ctx: Context, figure: str, input: Any, output: Any, log: Any) -> 
         runs = {(z, g): r for (a, z, sub, g), r in _valgrind_runs(ctx, list(input.valgrind)).items() if a == "evfray" and sub == "whole"}
         df = table_8_x.build(table, runs, list(s.valgrind.sizes) or [512], s.valgrind.geometries, None, {}, _run_provenance(ctx))
         metric = table_8_x.EVENT[table][0]
-        figures.fig_functions(df, metric, f"Figure {figure[4:].replace('_', '.')}: {metric} per function ({s.valgrind.dataset})", stem)
+        figures.fig_functions(df, metric, s.valgrind.dataset, stem)
     else:
-        subset, quantity, title = figures.DIFFERENCE_FIGURES[figure]
-        figures.fig_difference(_evf_vs_teste(ctx, input), subset, quantity, f"{title} ({s.valgrind.dataset})", stem)
+        subset, quantity = figures.DIFFERENCE_FIGURES[figure]
+        figures.fig_difference(_evf_vs_teste(ctx, input), subset, quantity, s.valgrind.dataset, stem)
     from analysis import atomic
 
     atomic.write_text(log[0], f"{figure}: wrote {stem}.pdf and .png\n")
