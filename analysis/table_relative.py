@@ -183,7 +183,7 @@ def _why_absent(alg: str, configured: Sequence[str], dataset: str, size: int) ->
 def write(spec: Spec, df: pd.DataFrame, stem: str | os.PathLike[str]) -> None:
     bcol = base_column(spec)
     latex = ["dataset", "size", bcol, bcol + "_thesis"] + [c for a in spec.others for c in (f"{a}_pct", f"{a}_pct_thesis")]
-    note = f" (thesis: {spec.machine}; ours: this host; *_thesis columns are the thesis's)"
+    note = f" (thesis: {spec.machine}; ours: this host; columns marked thesis are the thesis's)"
     out = df.copy()
     if spec.quantity == "memory":
         out[bcol] = out[bcol].round(3)

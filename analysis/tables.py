@@ -1,5 +1,8 @@
 """Writing one pandas DataFrame as CSV (the record), Markdown (for reading) and LaTeX (for the paper).
 
+Headers: the CSV keeps the columns' machine names; Markdown and LaTeX print the words of
+analysis/column_headers.py (a column without words keeps its name).
+
 Missing values (None / NaN / pd.NA) are never written as 0: the CSV leaves the cell empty, Markdown
 shows an em dash and LaTeX ``--``; a table that has missing values should carry a column that says
 why. Integers are written exactly in the CSV and with thousands separators in Markdown and LaTeX.
@@ -18,6 +21,7 @@ import numpy as np
 import pandas as pd
 
 from analysis import atomic
+from analysis.column_headers import header
 
 MISSING_MARKDOWN = "—"
 MISSING_LATEX = "--"
@@ -76,7 +80,7 @@ def to_markdown(df: pd.DataFrame, caption: str | None = None) -> str:
     lines = []
     if caption:
         lines += [caption, ""]
-    lines.append("| " + " | ".join(str(c) for c in df.columns) + " |")
+    lines.append("| " + " | ".join(header(c) for c in df.columns) + " |")
     lines.append("|" + "|".join("---:" if n else "---" for n in numeric) + "|")
     for row in df.itertuples(index=False, name=None):
         lines.append("| " + " | ".join(cell(v) for v in row) + " |")
@@ -105,7 +109,7 @@ def to_latex(
     if label:
         lines.append(rf"  \label{{{label}}}")
     lines += [rf"  \begin{{tabular}}{{{spec}}}", r"    \toprule"]
-    lines.append("    " + " & ".join(latex_escape(str(c)) for c in df.columns) + r" \\")
+    lines.append("    " + " & ".join(latex_escape(header(c)) for c in df.columns) + r" \\")
     lines.append(r"    \midrule")
     for row in df.itertuples(index=False, name=None):
         cells = [numeric_cell(v) if n else cell(v) for v, n in zip(row, numeric)]
