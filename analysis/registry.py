@@ -173,12 +173,21 @@ def missing_notice(dataset: Dataset, data_dir: str | os.PathLike[str], missing: 
     return text
 
 
+def missing_reason(dataset: Dataset) -> str:
+    """Why a dataset is missing, as a table or figure of the paper says it: its name and that its raw
+    files are not there. The notice with the data directory's path and where to get the files is for
+    the user running the workflow (its log), not for a reader of the results."""
+    name = f"{dataset.name} ({dataset.thesis_name})" if dataset.thesis_name else dataset.name
+    return f"{name}: raw files not in the data directory"
+
+
 @dataclass(frozen=True)
 class Plan:
     """Which of the requested datasets can be built, and why the others are skipped."""
 
     available: list[str]
-    skipped: dict[str, str]  # dataset -> the notice
+    skipped: dict[str, str]  # dataset -> the notice for the user (files, data directory, where to get them)
+    reasons: dict[str, str] = field(default_factory=dict)  # dataset -> the reason the results print
 
 
 def plan_datasets(
@@ -190,6 +199,7 @@ def plan_datasets(
     ``verify_dataset`` before anything is built. Raises MissingRawFile in strict mode."""
     available: list[str] = []
     skipped: dict[str, str] = {}
+    reasons: dict[str, str] = {}
     for name in names:
         d = registry[name]
         missing = missing_files(d, data_dir)
@@ -200,7 +210,8 @@ def plan_datasets(
         if strict:
             raise MissingRawFile(notice + " (strict mode: a missing dataset is an error)")
         skipped[name] = notice
-    return Plan(available=available, skipped=skipped)
+        reasons[name] = missing_reason(d)
+    return Plan(available=available, skipped=skipped, reasons=reasons)
 
 
 def verify_dataset(dataset: Dataset, data_dir: str | os.PathLike[str]) -> dict[str, Any]:

@@ -10,7 +10,7 @@ ACC = accuracy.parse_settings(config.get("accuracy"), S.datasets, S.synthetic)
 ACC_PATHS = accuracy.Paths(S.results)
 # Meshes of accuracy.datasets that this run can build (absent raw files: rows marked missing).
 ACC_MESHES = [m for m in ACC.meshes if m.startswith(accuracy.SYNTH_PREFIX) or m in CTX.plan.available]
-ACC_SKIPPED = {m: f"dataset skipped: {CTX.plan.skipped.get(m, 'not available')}" for m in ACC.meshes if m not in ACC_MESHES}
+ACC_SKIPPED = {m: f"dataset skipped: {CTX.plan.reasons.get(m, 'not available')}" for m in ACC.meshes if m not in ACC_MESHES}
 ACC_SCENE_DIR = str(S.repo / "configs" / "scenes")
 
 register_targets(lambda: accuracy.targets(ACC, ACC_PATHS))

@@ -14,7 +14,7 @@ rule table_7_1:
         tex=S.result("tables", "table_7_1.tex"),
     params:
         datasets=list(S.datasets),
-        skipped=dict(CTX.plan.skipped),
+        reasons=dict(CTX.plan.reasons),
     log:
         S.log("tables", "table_7_1", "table_7_1"),
     run:

@@ -112,7 +112,7 @@ def _valgrind_missing(ctx: Context) -> dict[str, str]:
         for a in v.algorithms:
             for sub in v.subsets:
                 for g in v.geometries:
-                    out[f"{a}/{sub}/{g}"] = f"{v.dataset} not prepared: {ctx.plan.skipped[v.dataset]}"
+                    out[f"{a}/{sub}/{g}"] = f"{v.dataset} not prepared: {ctx.plan.reasons[v.dataset]}"
     if not v.sizes:
         for a in ("evfray", "evfray-teste"):
             for sub in ("whole", "faces32"):
@@ -206,7 +206,7 @@ def figure_job(ctx: Context, figure: str, input: Any, output: Any, log: Any) -> 
         figures.fig_time(_measured(input), render.render_meshes(ctx), s.algorithms, stem)
     elif figure == "fig_7_2":
         images = dict(zip(render.figure_meshes(ctx), input.images))
-        missing = {d: ctx.plan.skipped.get(d, "not prepared") for d in s.render.figure_datasets if d not in images}
+        missing = {d: ctx.plan.reasons.get(d, "not prepared") for d in s.render.figure_datasets if d not in images}
         figures.fig_7_2(images, missing, stem)
     elif figure in ("fig_8_1", "fig_8_2"):
         table = "table_8_2" if figure == "fig_8_1" else "table_8_3"

@@ -43,7 +43,7 @@ def figure_meshes(ctx: Context) -> list[str]:
 
 def missing_datasets(ctx: Context) -> dict[str, str]:
     """Configured render datasets that are not measured, and why (for the tables' marked gaps)."""
-    return {d: ctx.plan.skipped.get(d, "not prepared") for d in ctx.settings.render.datasets if d not in ctx.plan.available}
+    return {d: ctx.plan.reasons.get(d, "not prepared") for d in ctx.settings.render.datasets if d not in ctx.plan.available}
 
 
 def cases(ctx: Context) -> list[tuple[str, str, int]]:

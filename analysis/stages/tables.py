@@ -45,7 +45,7 @@ def table_7_1_job(ctx: Context, input: Any, output: Any, log: Any) -> None:
         ctx.registry,
         ctx.settings.datasets,
         dict(zip(ctx.plan.available, input.infos)),
-        ctx.plan.skipped,
+        ctx.plan.reasons,
         thesis_table_7_1(ctx),
         ctx.provenance(not_applicable("one row per dataset; see each row")),
         str(output.csv)[: -len(".csv")],

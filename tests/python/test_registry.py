@@ -63,6 +63,14 @@ def test_absent_file_non_strict_skips_with_a_notice(tiny: dict[str, Path]) -> No
     assert "never obtained" in notice
 
 
+def test_the_reason_the_results_print_names_the_dataset_not_the_data_directory(tiny: dict[str, Path]) -> None:
+    r = reg.load_registry(tiny["registry"])
+    plan = reg.plan_datasets(r, ["good", "absent"], tiny["data"], strict=False)
+    reason = plan.reasons["absent"]
+    assert reason.startswith("absent") and reason.endswith("raw files not in the data directory")
+    assert str(tiny["data"]) not in reason and "good" not in plan.reasons
+
+
 def test_absent_file_strict_is_an_error(tiny: dict[str, Path]) -> None:
     r = reg.load_registry(tiny["registry"])
     with pytest.raises(reg.MissingRawFile, match=r"absent/a\.vtk.*strict"):
