@@ -11,6 +11,7 @@ why. Integers are written exactly in the CSV and with thousands separators in Ma
 from __future__ import annotations
 
 import math
+import textwrap
 import os
 from collections.abc import Sequence
 from numbers import Integral, Real
@@ -25,6 +26,7 @@ from analysis.column_headers import header
 
 MISSING_MARKDOWN = "—"
 MISSING_LATEX = "--"
+LATEX_HEADER_WIDTH = 12
 
 _LATEX_SPECIALS = {
     "\\": r"\textbackslash{}",
@@ -65,6 +67,16 @@ def format_value(value: Any, thousands: str) -> str:
 
 def latex_escape(text: str) -> str:
     return "".join(_LATEX_SPECIALS.get(c, c) for c in text)
+
+
+def latex_header(words: str, width: int = LATEX_HEADER_WIDTH) -> str:
+    """A header cell broken into lines of about ``width`` characters: a wide table is scaled to the
+    page, and long one-line headers would make it, and all its numbers, smaller. \\shortstack, not a
+    nested tabular, because the paper boxes each table's tabular to scale it."""
+    lines = textwrap.wrap(words, width, break_long_words=False) or [words]
+    if len(lines) == 1:
+        return latex_escape(words)
+    return r"\shortstack{" + r"\\".join(latex_escape(line) for line in lines) + "}"
 
 
 def to_csv(df: pd.DataFrame) -> str:
@@ -109,7 +121,7 @@ def to_latex(
     if label:
         lines.append(rf"  \label{{{label}}}")
     lines += [rf"  \begin{{tabular}}{{{spec}}}", r"    \toprule"]
-    lines.append("    " + " & ".join(latex_escape(header(c)) for c in df.columns) + r" \\")
+    lines.append("    " + " & ".join(latex_header(header(c)) for c in df.columns) + r" \\")
     lines.append(r"    \midrule")
     for row in df.itertuples(index=False, name=None):
         cells = [numeric_cell(v) if n else cell(v) for v, n in zip(row, numeric)]

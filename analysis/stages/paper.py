@@ -73,8 +73,10 @@ def figure_files(ctx: Context) -> list[str]:
 
 
 def numbers_inputs(ctx: Context) -> dict[str, list[str]]:
+    # numbers.tex says which figures exist: written before them, it would mark them missing
     return {
         "tables": table_files(ctx, "csv"),
+        "figures": figure_files(ctx),
         "infos": [p for p in prepare.targets(ctx) if p.endswith(".info.json")],
         "valgrind": valgrind.targets(ctx),
     }

@@ -38,5 +38,6 @@ def test_markdown_and_latex_print_the_words_and_the_csv_keeps_the_names():
     df = pd.DataFrame({"size": [512], "pct_vf_dr_thesis": [12.5], "PAPI_TOT_INS": [7]})
     md_header = tables.to_markdown(df).splitlines()[0]
     assert md_header == "| image size | % of VF data reads (thesis) | PAPI_TOT_INS |"
-    assert r"image size & \% of VF data reads (thesis) & PAPI\_TOT\_INS \\" in tables.to_latex(df)
+    # long headers are stacked on lines so that a wide table is not scaled down for one-line headers
+    assert r"image size & \shortstack{\% of VF data\\reads\\(thesis)} & PAPI\_TOT\_INS \\" in tables.to_latex(df)
     assert tables.to_csv(df).splitlines()[0] == "size,pct_vf_dr_thesis,PAPI_TOT_INS"
