@@ -38,8 +38,8 @@ HATCHES = ["", "///", "...", "xxx", "\\\\\\", "ooo"]
 GREYS = ["0.15", "0.45", "0.75", "0.3", "0.6", "0.9"]
 LABEL = {"vfray": "VF-Ray", "evfray": "EVF-Ray", "evfray-teste": "Teste", "meray": "ME-Ray", "emeray": "EME-Ray",
          "bunyk": "Bunyk", "zsweep": "ZSweep", "reference": "reference", "evfray-fast": "evfray-fast"}  # fmt: skip
-# The paper's text is about 6.7 inches wide; a figure drawn at that width is included at about its
-# own size, so its 8-point text stays 8-point on the page.
+# The paper's text is about 6.7 inches wide and \tcfigure scales every figure to it: a figure drawn at
+# that width keeps its own size on the page, so its 8-point text stays 8-point.
 PAGE_WIDTH_IN = 6.7
 # At most this many panels a row: more make each panel too narrow to read at page width.
 MAX_COLUMNS = 4
@@ -133,7 +133,7 @@ def _legend_above(fig: Figure, axes: Sequence[Axes], columns: int = 4) -> None:
 
 
 def fig_7_1(measured: pd.DataFrame, mesh: str, algorithms: Sequence[str], stem: str) -> list[str]:
-    fig, ax = subplots(figsize=(PAGE_WIDTH_IN * 0.75, 3.6))
+    fig, ax = subplots(figsize=(PAGE_WIDTH_IN, 3.4))
     df = measured[measured["mesh"] == mesh]
     panel_label(ax, mesh)
     if df.empty:
@@ -212,7 +212,7 @@ def fig_functions(table: pd.DataFrame, metric: str, dataset: str, stem: str) -> 
 
 def fig_difference(df: pd.DataFrame, subset: str, quantity: str, dataset: str, stem: str) -> list[str]:
     """EVF-Ray, Teste and EVF-Ray - Teste per image size (the thesis's Figures 8.3 to 8.7)."""
-    fig, ax = subplots(figsize=(PAGE_WIDTH_IN * 0.75, 3.4))
+    fig, ax = subplots(figsize=(PAGE_WIDTH_IN, 3.2))
     panel_label(ax, dataset)
     g = df[(df["subset"] == subset) & (df["quantity"] == quantity) & (df["geometry"].isin(["thesis", "-"]))]
     g = g[pd.to_numeric(g["difference"], errors="coerce").notna()].sort_values("size")
