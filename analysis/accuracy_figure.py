@@ -15,7 +15,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.lines import Line2D
 
 from analysis import atomic
-from analysis.figures import PAGE_WIDTH_IN, grid_shape, plain_log_axis, subplots
+from analysis.figures import LAYOUT, PAGE_WIDTH_IN, grid_shape, plain_log_axis, subplots
 
 MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*", "<", ">")
 # RMSE 0 (an image identical to the reference) cannot be drawn on a log axis: it is drawn at this
@@ -71,7 +71,8 @@ def plot_pareto(df: pd.DataFrame, out_pdf: str, out_png: str, default_option: st
     algorithms = list(dict.fromkeys(df["algorithm"]))
     marker = {a: MARKERS[i % len(MARKERS)] for i, a in enumerate(algorithms)}
     rows, cols = grid_shape(max(len(datasets), 1), 3)
-    fig, axes = subplots(rows, cols, figsize=(PAGE_WIDTH_IN, 1.0 + 2.8 * rows), squeeze=False)
+    fig, axes = subplots(rows, cols, figsize=(PAGE_WIDTH_IN, 1.0 + 2.8 * rows), squeeze=False,
+                         layout=LAYOUT)
     FigureCanvasAgg(fig)
     for ax in axes.flat[len(datasets):]:
         ax.set_visible(False)

@@ -41,15 +41,17 @@ LABEL = {"vfray": "VF-Ray", "evfray": "EVF-Ray", "evfray-teste": "Teste", "meray
 # The paper's text is about 6.7 inches wide and \tcfigure scales every figure to it: a figure drawn at
 # that width keeps its own size on the page, so its 8-point text stays 8-point.
 PAGE_WIDTH_IN = 6.7
+# matplotlib's constrained layout: labels, panel names and a legend outside the axes never overlap
+LAYOUT = "constrained"
 # At most this many panels a row: more make each panel too narrow to read at page width.
 MAX_COLUMNS = 4
 
 
-def subplots(nrows: int = 1, ncols: int = 1, figsize: tuple[float, float] = (6, 4), squeeze: bool = True):
-    """A figure without pyplot's global state (the workflow runs jobs in threads of one process, and
-    pyplot is not thread-safe), laid out by matplotlib's constrained layout so that labels, panel
-    names and a legend outside the axes never overlap."""
-    fig = Figure(figsize=figsize, layout="constrained")
+def subplots(nrows: int = 1, ncols: int = 1, figsize: tuple[float, float] = (6, 4), squeeze: bool = True,
+             layout: str | None = None):
+    """A figure without pyplot's global state: the workflow runs jobs in threads of one process, and
+    pyplot is not thread-safe. The figures of this module pass ``layout=LAYOUT``."""
+    fig = Figure(figsize=figsize, layout=layout)
     return fig, fig.subplots(nrows, ncols, squeeze=squeeze)
 
 
@@ -133,7 +135,7 @@ def _legend_above(fig: Figure, axes: Sequence[Axes], columns: int = 4) -> None:
 
 
 def fig_7_1(measured: pd.DataFrame, mesh: str, algorithms: Sequence[str], stem: str) -> list[str]:
-    fig, ax = subplots(figsize=(PAGE_WIDTH_IN, 3.4))
+    fig, ax = subplots(figsize=(PAGE_WIDTH_IN, 3.4), layout=LAYOUT)
     df = measured[measured["mesh"] == mesh]
     panel_label(ax, mesh)
     if df.empty:
@@ -150,7 +152,7 @@ def fig_7_1(measured: pd.DataFrame, mesh: str, algorithms: Sequence[str], stem: 
 def fig_time(measured: pd.DataFrame, meshes: Sequence[str], algorithms: Sequence[str], stem: str) -> list[str]:
     names = list(meshes) or ["(none)"]
     rows, cols = grid_shape(len(names))
-    fig, axes = subplots(rows, cols, figsize=(PAGE_WIDTH_IN, 0.8 + 1.9 * rows), squeeze=False)
+    fig, axes = subplots(rows, cols, figsize=(PAGE_WIDTH_IN, 0.8 + 1.9 * rows), squeeze=False, layout=LAYOUT)
     for ax in axes.flat[len(names):]:
         ax.set_visible(False)
     for ax, mesh in zip(axes.flat, names):
@@ -170,7 +172,7 @@ def fig_7_2(images: Mapping[str, str], missing: Mapping[str, str], stem: str) ->
     names = list(images) + list(missing)
     rows, cols = grid_shape(len(names))
     side = PAGE_WIDTH_IN / cols
-    fig, axes = subplots(rows, cols, figsize=(PAGE_WIDTH_IN, side * rows), squeeze=False)
+    fig, axes = subplots(rows, cols, figsize=(PAGE_WIDTH_IN, side * rows), squeeze=False, layout=LAYOUT)
     for ax in axes.flat:
         ax.axis("off")
     for ax, name in zip(axes.flat, names):
@@ -186,7 +188,7 @@ def fig_7_2(images: Mapping[str, str], missing: Mapping[str, str], stem: str) ->
 def fig_functions(table: pd.DataFrame, metric: str, dataset: str, stem: str) -> list[str]:
     """Per-function misses as % of VF inclusive (the thesis's Figures 8.1 and 8.2), one bar group
     per function, one bar per image size."""
-    fig, ax = subplots(figsize=(PAGE_WIDTH_IN, 3.4))
+    fig, ax = subplots(figsize=(PAGE_WIDTH_IN, 3.4), layout=LAYOUT)
     panel_label(ax, dataset)
     df = table[~table["function"].isin(["VF", "Main"])].dropna(subset=["count"])
     if df.empty:
@@ -212,7 +214,7 @@ def fig_functions(table: pd.DataFrame, metric: str, dataset: str, stem: str) -> 
 
 def fig_difference(df: pd.DataFrame, subset: str, quantity: str, dataset: str, stem: str) -> list[str]:
     """EVF-Ray, Teste and EVF-Ray - Teste per image size (the thesis's Figures 8.3 to 8.7)."""
-    fig, ax = subplots(figsize=(PAGE_WIDTH_IN, 3.2))
+    fig, ax = subplots(figsize=(PAGE_WIDTH_IN, 3.2), layout=LAYOUT)
     panel_label(ax, dataset)
     g = df[(df["subset"] == subset) & (df["quantity"] == quantity) & (df["geometry"].isin(["thesis", "-"]))]
     g = g[pd.to_numeric(g["difference"], errors="coerce").notna()].sort_values("size")
