@@ -1,5 +1,8 @@
 """Writing one pandas DataFrame as CSV (the record), Markdown (for reading) and LaTeX (for the paper).
 
+Headers: the CSV keeps the columns' machine names; Markdown and LaTeX print the words of
+analysis/column_headers.py (a column without words keeps its name).
+
 Missing values (None / NaN / pd.NA) are never written as 0: the CSV leaves the cell empty, Markdown
 shows an em dash and LaTeX ``--``; a table that has missing values should carry a column that says
 why. Integers are written exactly in the CSV and with thousands separators in Markdown and LaTeX.
@@ -8,6 +11,7 @@ why. Integers are written exactly in the CSV and with thousands separators in Ma
 from __future__ import annotations
 
 import math
+import textwrap
 import os
 from collections.abc import Sequence
 from numbers import Integral, Real
@@ -18,9 +22,11 @@ import numpy as np
 import pandas as pd
 
 from analysis import atomic
+from analysis.column_headers import header
 
 MISSING_MARKDOWN = "—"
 MISSING_LATEX = "--"
+LATEX_HEADER_WIDTH = 12
 
 _LATEX_SPECIALS = {
     "\\": r"\textbackslash{}",
@@ -63,6 +69,16 @@ def latex_escape(text: str) -> str:
     return "".join(_LATEX_SPECIALS.get(c, c) for c in text)
 
 
+def latex_header(words: str, width: int = LATEX_HEADER_WIDTH) -> str:
+    """A header cell broken into lines of about ``width`` characters: a wide table is scaled to the
+    page, and long one-line headers would make it, and all its numbers, smaller. \\shortstack, not a
+    nested tabular, because the paper boxes each table's tabular to scale it."""
+    lines = textwrap.wrap(words, width, break_long_words=False) or [words]
+    if len(lines) == 1:
+        return latex_escape(words)
+    return r"\shortstack{" + r"\\".join(latex_escape(line) for line in lines) + "}"
+
+
 def to_csv(df: pd.DataFrame) -> str:
     return df.to_csv(index=False, na_rep="", lineterminator="\n")
 
@@ -76,7 +92,7 @@ def to_markdown(df: pd.DataFrame, caption: str | None = None) -> str:
     lines = []
     if caption:
         lines += [caption, ""]
-    lines.append("| " + " | ".join(str(c) for c in df.columns) + " |")
+    lines.append("| " + " | ".join(header(c) for c in df.columns) + " |")
     lines.append("|" + "|".join("---:" if n else "---" for n in numeric) + "|")
     for row in df.itertuples(index=False, name=None):
         lines.append("| " + " | ".join(cell(v) for v in row) + " |")
@@ -105,7 +121,7 @@ def to_latex(
     if label:
         lines.append(rf"  \label{{{label}}}")
     lines += [rf"  \begin{{tabular}}{{{spec}}}", r"    \toprule"]
-    lines.append("    " + " & ".join(latex_escape(str(c)) for c in df.columns) + r" \\")
+    lines.append("    " + " & ".join(latex_header(header(c)) for c in df.columns) + r" \\")
     lines.append(r"    \midrule")
     for row in df.itertuples(index=False, name=None):
         cells = [numeric_cell(v) if n else cell(v) for v, n in zip(row, numeric)]

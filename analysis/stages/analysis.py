@@ -112,7 +112,7 @@ def _valgrind_missing(ctx: Context) -> dict[str, str]:
         for a in v.algorithms:
             for sub in v.subsets:
                 for g in v.geometries:
-                    out[f"{a}/{sub}/{g}"] = f"{v.dataset} not prepared: {ctx.plan.skipped[v.dataset]}"
+                    out[f"{a}/{sub}/{g}"] = f"{v.dataset} not prepared: {ctx.plan.reasons[v.dataset]}"
     if not v.sizes:
         for a in ("evfray", "evfray-teste"):
             for sub in ("whole", "faces32"):
@@ -206,17 +206,17 @@ def figure_job(ctx: Context, figure: str, input: Any, output: Any, log: Any) -> 
         figures.fig_time(_measured(input), render.render_meshes(ctx), s.algorithms, stem)
     elif figure == "fig_7_2":
         images = dict(zip(render.figure_meshes(ctx), input.images))
-        missing = {d: ctx.plan.skipped.get(d, "not prepared") for d in s.render.figure_datasets if d not in images}
+        missing = {d: ctx.plan.reasons.get(d, "not prepared") for d in s.render.figure_datasets if d not in images}
         figures.fig_7_2(images, missing, stem)
     elif figure in ("fig_8_1", "fig_8_2"):
         table = "table_8_2" if figure == "fig_8_1" else "table_8_3"
         runs = {(z, g): r for (a, z, sub, g), r in _valgrind_runs(ctx, list(input.valgrind)).items() if a == "evfray" and sub == "whole"}
         df = table_8_x.build(table, runs, list(s.valgrind.sizes) or [512], s.valgrind.geometries, None, {}, _run_provenance(ctx))
         metric = table_8_x.EVENT[table][0]
-        figures.fig_functions(df, metric, f"Figure {figure[4:].replace('_', '.')}: {metric} per function ({s.valgrind.dataset})", stem)
+        figures.fig_functions(df, metric, s.valgrind.dataset, stem)
     else:
-        subset, quantity, title = figures.DIFFERENCE_FIGURES[figure]
-        figures.fig_difference(_evf_vs_teste(ctx, input), subset, quantity, f"{title} ({s.valgrind.dataset})", stem)
+        subset, quantity = figures.DIFFERENCE_FIGURES[figure]
+        figures.fig_difference(_evf_vs_teste(ctx, input), subset, quantity, s.valgrind.dataset, stem)
     from analysis import atomic
 
     atomic.write_text(log[0], f"{figure}: wrote {stem}.pdf and .png\n")
