@@ -6,6 +6,8 @@ repetitions face_crossings rays`` plus the provenance fields (``analysis.provena
 
 - ``memory_bytes`` is ``bytes_total`` of the metrics JSON: the exact logical bytes of the
   algorithm's data structures at their peaks (docs/metrics.md), without tetcast's float frame buffer.
+- ``refused`` is tetcast's message for a frame it refused under the render stage's memory limit
+  (its measurements are then empty; the estimate is in the memory table), else empty.
 - ``time_s`` is the median frame time of ``tetcast-bench`` where the bench stage ran the case
   (``time_source`` "bench median of N"), else the single frame of ``tetcast render``; both are also
   kept apart (``bench_time_s``, ``render_time_s``) so that a table can compare like with like.
@@ -23,7 +25,8 @@ import pandas as pd
 from analysis import provenance as prov
 
 COLUMNS = ["mesh", "algorithm", "size", "memory_bytes", "peak_rss_bytes", "time_s", "time_source", "time_q1_s",
-           "time_q3_s", "repetitions", "render_time_s", "bench_time_s", "face_crossings", "rays", *prov.FIELDS]  # fmt: skip
+           "time_q3_s", "repetitions", "render_time_s", "bench_time_s", "face_crossings", "rays", "refused",
+           *prov.FIELDS]  # fmt: skip
 MIB = 1024 * 1024
 
 
@@ -45,7 +48,19 @@ def row_provenance(m: Mapping[str, Any]) -> dict[str, str]:
     return out
 
 
+def refused_row(record: Mapping[str, Any]) -> dict[str, Any]:
+    """A frame the render stage's memory limit refused: no measurement, the refusal as the reason."""
+    row: dict[str, Any] = dict.fromkeys(COLUMNS, pd.NA)
+    row.update(mesh=record["dataset"], algorithm=record["algorithm"], size=int(record["image"]["width"]),
+               refused=str(record["refused"]["message"]), **row_provenance(record))  # fmt: skip
+    return row
+
+
 def frame_row(metrics: Mapping[str, Any], path: str = "") -> dict[str, Any]:
+    from analysis.stages.render import is_refusal
+
+    if is_refusal(metrics):
+        return refused_row(metrics)
     try:
         return {
             "mesh": metrics["dataset"],
@@ -62,6 +77,7 @@ def frame_row(metrics: Mapping[str, Any], path: str = "") -> dict[str, Any]:
             "bench_time_s": pd.NA,
             "face_crossings": int(metrics["counts"]["face_crossings"]),
             "rays": int(metrics["counts"]["rays"]),
+            "refused": pd.NA,
             **row_provenance(metrics),
         }
     except (KeyError, TypeError, ValueError) as e:

@@ -141,13 +141,13 @@ def build(
             for k, v in run_provenance.as_dict().items():
                 row[k] = v
             if dataset not in missing:
-                reasons.append(_why_absent(spec.base, configured_algorithms, dataset, size))
+                reasons.append(_why_absent(spec.base, configured_algorithms, dataset, size, m))
         for a in spec.others:
             v = _value(m, a, column)
             if v is not None and base:
                 row[f"{a}_pct"] = round(100.0 * v / base, 1)
             elif dataset not in missing and base is not None:
-                reasons.append(_why_absent(a, configured_algorithms, dataset, size))
+                reasons.append(_why_absent(a, configured_algorithms, dataset, size, m))
         if thesis is not None and label:
             t = thesis[(thesis["dataset"] == label) & (thesis["resolution"] == size)]
             for r in t.itertuples():
@@ -174,9 +174,12 @@ def build(
     return df
 
 
-def _why_absent(alg: str, configured: Sequence[str], dataset: str, size: int) -> str:
+def _why_absent(alg: str, configured: Sequence[str], dataset: str, size: int, m: pd.DataFrame | None = None) -> str:
     if alg not in configured:
         return f"{alg} not measured: not in the config's algorithms"
+    refused = m[(m["algorithm"] == alg) & m["refused"].notna()] if m is not None and "refused" in m else None
+    if refused is not None and not refused.empty:
+        return f"{alg} {dataset} {size}: refused by the memory limit (estimate in the memory table)"
     return f"{alg} {dataset} {size}: no measurement"
 
 

@@ -33,6 +33,7 @@ class RenderSettings:
     sizes: tuple[int, ...] = ()
     scene: str = "own"
     threads: int = 1
+    memory_limit: str = ""  # tetcast render --memory-limit; empty: tetcast's own default
     figure_algorithm: str = "evfray"
     figure_size: int = 1024
     figure_datasets: tuple[str, ...] = ()
@@ -147,6 +148,7 @@ def _stage_settings(config: Mapping[str, Any], repo: Path) -> dict[str, Any]:
         sizes=tuple(int(x) for x in r.get("sizes", ())),
         scene=str(r.get("scene", "own")),
         threads=int(r.get("threads", 1)),
+        memory_limit=str(r.get("memory_limit", "")),
         figure_algorithm=str(fig.get("algorithm", "evfray")),
         figure_size=int(fig.get("size", 1024)),
         figure_datasets=tuple(fig["datasets"]) if "datasets" in fig else r_datasets,

@@ -1,5 +1,6 @@
-# Stage "analysis": Tables 7.2-7.5, 8.2, 8.3, EVF-Ray against Teste, the claims table and the
-# figures, from the render, bench and valgrind stages. Outputs and jobs: analysis/stages/analysis.py.
+# Stage "analysis": Tables 7.2-7.5, 8.2, 8.3, EVF-Ray against Teste, the memory and miss-rate
+# tables, the claims table and the figures, from the render, bench and valgrind stages. Outputs and
+# jobs: analysis/stages/analysis.py.
 
 from analysis.stages import analysis
 
@@ -61,6 +62,32 @@ rule evf_vs_teste:
         S.log("analysis", "evf_vs_teste", "evf_vs_teste"),
     run:
         analysis.evf_vs_teste_job(CTX, input, output, log)
+
+
+rule memory_table:
+    input:
+        **analysis.measurement_inputs(CTX),
+    output:
+        csv=S.result("tables", "memory.csv"),
+        md=S.result("tables", "memory.md"),
+        tex=S.result("tables", "memory.tex"),
+    log:
+        S.log("analysis", "memory_table", "memory"),
+    run:
+        analysis.memory_table_job(CTX, input, output, log)
+
+
+rule miss_rates_table:
+    input:
+        valgrind=analysis.valgrind_files(CTX),
+    output:
+        csv=S.result("tables", "miss_rates.csv"),
+        md=S.result("tables", "miss_rates.md"),
+        tex=S.result("tables", "miss_rates.tex"),
+    log:
+        S.log("analysis", "miss_rates_table", "miss_rates"),
+    run:
+        analysis.miss_rates_job(CTX, input, output, log)
 
 
 rule claims:

@@ -13,8 +13,9 @@ rule render_frame:
     input:
         unpack(lambda w: render.render_inputs(CTX, w)),
     output:
+        # The image (<algorithm>-<size>.png beside it) is written too, but a frame refused by
+        # render.memory_limit has none, so only the metrics JSON is declared.
         metrics=S.result("render", "{scene}", "{mesh}", "{algorithm}-{size}.json"),
-        image=S.result("render", "{scene}", "{mesh}", "{algorithm}-{size}.png"),
     wildcard_constraints:
         scene=re.escape(S.render.scene),
         algorithm=name_pattern(list(S.algorithms)),

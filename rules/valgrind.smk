@@ -15,7 +15,7 @@ rule callgrind_run:
         json=S.result("valgrind", "{mesh}", "{algorithm}-{size}-{subset}-{geometry}.json"),
         raw=S.result("valgrind", "{mesh}", "{algorithm}-{size}-{subset}-{geometry}.callgrind.gz"),
     wildcard_constraints:
-        algorithm="evfray|evfray-teste",
+        algorithm="|".join(valgrind.ALGORITHMS),
         size=r"\d+",
         subset="whole|faces32",
         geometry="thesis|host",

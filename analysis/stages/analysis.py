@@ -1,8 +1,10 @@
 """Stage "analysis" (rules/analysis.smk): the thesis's tables 7.2-7.5, 8.2, 8.3, the EVF-Ray
-against Teste summary, the claims table and the figures, from the other stages' results.
+against Teste summary, the memory and miss-rate tables, the claims table and the figures, from the
+other stages' results.
 
 Outputs, under the results directory:
-  tables/<table>.{csv,md,tex}     table_7_2 ... table_7_5, table_8_1 ... table_8_3, evf_vs_teste, claims
+  tables/<table>.{csv,md,tex}     table_7_2 ... table_7_5, table_8_1 ... table_8_3, evf_vs_teste,
+                                  memory, miss_rates, claims
   figures/<figure>.{pdf,png}      fig_7_1, fig_7_2, fig_8_1 ... fig_8_7, fig_time
 """
 
@@ -12,14 +14,14 @@ from typing import Any
 
 import pandas as pd
 
-from analysis import claims, evf_vs_teste, figures, measured, table_8_1, table_8_x, table_relative
+from analysis import claims, evf_vs_teste, figures, measured, memory_table, miss_rates, table_8_1, table_8_x, table_relative
 from analysis.provenance import not_applicable
 from analysis.stages import bench, prepare, render, valgrind
 from analysis.workflow import Context
 
 RELATIVE = tuple(table_relative.SPECS)
 CACHE = ("table_8_2", "table_8_3")
-ANALYSIS_TABLES = (*RELATIVE, "table_8_1", *CACHE, "evf_vs_teste", "claims")
+ANALYSIS_TABLES = (*RELATIVE, "table_8_1", *CACHE, "evf_vs_teste", "memory", "miss_rates", "claims")
 FIGURE_EXT = ("pdf", "png")
 
 
@@ -57,7 +59,9 @@ def measurement_inputs(ctx: Context) -> dict[str, list[str]]:
 
 
 def claims_inputs(ctx: Context) -> dict[str, str]:
-    return {t: table_outputs(ctx, t)["csv"] for t in ctx.settings.tables if t in ANALYSIS_TABLES and t != "claims"}
+    """Every table of the run the claims read: the analysis stage's and Table 7.1 (the face counts)."""
+    names = (*ANALYSIS_TABLES, "table_7_1")
+    return {t: table_outputs(ctx, t)["csv"] for t in ctx.settings.tables if t in names and t != "claims"}
 
 
 def figure_inputs(ctx: Context, figure: str) -> dict[str, list[str]]:
@@ -189,9 +193,26 @@ def _evf_vs_teste(ctx: Context, input: Any) -> pd.DataFrame:
     )  # fmt: skip
 
 
+def memory_table_job(ctx: Context, input: Any, output: Any, log: Any) -> None:
+    expected = [(d, a, z) for d, z in _rows(ctx) for a in ctx.settings.algorithms]
+    df = memory_table.build(list(input.metrics), list(input.bench), expected, render.missing_datasets(ctx),
+                            _run_provenance(ctx))  # fmt: skip
+    memory_table.write(df, str(output.csv)[: -len(".csv")])
+    _log(log, df)
+
+
+def miss_rates_job(ctx: Context, input: Any, output: Any, log: Any) -> None:
+    v = ctx.settings.valgrind
+    algorithms = list(v.algorithms) or list(valgrind.ALGORITHMS)
+    df = miss_rates.build(_valgrind_runs(ctx, list(input.valgrind)), algorithms, list(v.sizes), list(v.geometries),
+                          _valgrind_missing(ctx), _run_provenance(ctx))  # fmt: skip
+    miss_rates.write(df, str(output.csv)[: -len(".csv")])
+    _log(log, df)
+
+
 def claims_job(ctx: Context, input: Any, output: Any, log: Any) -> None:
     t = {name: pd.read_csv(path) for name, path in dict(input).items()}
-    df = claims.build(t, _run_provenance(ctx))
+    df = claims.build(t, _run_provenance(ctx), ctx.settings.name)
     claims.write(df, str(output.csv)[: -len(".csv")])
     _log(log, df)
 

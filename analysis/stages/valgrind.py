@@ -55,13 +55,25 @@ def step_re(name: str) -> re.Pattern[str]:
     return re.compile(rf"(?:^|[ :])tetcast::(?:evf::)?{name}(?:<[^>]*>)?\(")
 
 
+# The thesis's functions exist only in EVF-Ray's kernel (and Teste's); the other renderers a run may
+# add (VF-Ray and ME-Ray, for the miss rates the thesis compares in section 7.4) give the frame's and
+# the program's totals, over the whole volume (the 32-face subset is the VF family's scene key).
+FUNCTION_ALGORITHMS = ("evfray", "evfray-teste")
+ALGORITHMS = (*FUNCTION_ALGORITHMS, "vfray", "meray")
+
+
+def subsets_of(ctx: Context, algorithm: str) -> list[str]:
+    subs = ctx.settings.valgrind.subsets
+    return list(subs) if algorithm in FUNCTION_ALGORITHMS else [x for x in subs if x == "whole"]
+
+
 def cases(ctx: Context) -> list[tuple[str, str, int, str, str]]:
     v = ctx.settings.valgrind
     return [
         (v.dataset, a, z, sub, g)
         for a in v.algorithms
         for z in v.sizes
-        for sub in v.subsets
+        for sub in subsets_of(ctx, a)
         for g in v.geometries
         if f"{a}/{sub}/{g}" not in v.skip
     ]
@@ -124,10 +136,11 @@ def frame_part(datas: list[callgrind.ProfileData]) -> callgrind.ProfileData:
     return best
 
 
-def summarize(data: callgrind.ProfileData, main_totals: dict[str, int] | None = None) -> dict[str, Any]:
+def summarize(data: callgrind.ProfileData, main_totals: dict[str, int] | None = None, functions: bool = True) -> dict[str, Any]:
     """The thesis's functions from a parsed run (or its frame part): {label: {"incl": {event: n},
     "self": {...}, "calls": n}} for VFincl, VFSelf, every step, Frame (the renderer's Render) and Main
-    (``main_totals``, default the data's own totals)."""
+    (``main_totals``, default the data's own totals). ``functions`` false (a renderer other than
+    EVF-Ray's kernel): Frame and Main only."""
     table = callgrind.function_table(data)
     events = [e for e in data.events]
 
@@ -142,6 +155,14 @@ def summarize(data: callgrind.ProfileData, main_totals: dict[str, int] | None = 
 
     names = table["function"]
     out: dict[str, Any] = {}
+    tot = callgrind.totals(data) if main_totals is None else main_totals
+    main = {"incl": {e: int(tot.get(e, 0)) for e in events}, "self": {}, "calls": 1, "matched": ["totals"]}
+    if not functions:
+        out["Frame"] = pick(names.str.contains(RENDER_RE))
+        if out["Frame"]["calls"] == 0 and not out["Frame"]["matched"]:
+            raise ValueError("no renderer's Render in the Callgrind output")
+        out["Main"] = main
+        return out
     vf = pick(names.str.contains(VF_RE))
     walk = pick(names.str.contains(WALK_RE))
     if vf["calls"] == 0 and not vf["matched"]:
@@ -155,8 +176,7 @@ def summarize(data: callgrind.ProfileData, main_totals: dict[str, int] | None = 
     if out["Frame"]["incl"].get("Ir", 0) < vf["incl"].get("Ir", 0):
         raise ValueError("VF costs more than the frame: the data holds VF calls from outside Render "
                          "(pass the frame's part of a run with dumps)")  # fmt: skip
-    tot = callgrind.totals(data) if main_totals is None else main_totals
-    out["Main"] = {"incl": {e: int(tot.get(e, 0)) for e in events}, "self": {}, "calls": 1, "matched": ["totals"]}
+    out["Main"] = main
     return out
 
 
@@ -185,7 +205,7 @@ def valgrind_job(ctx: Context, wildcards: Any, input: Any, output: Any, log: Any
                 "geometry": wildcards.geometry,
                 "simulated": callgrind.simulated_geometry(data),
                 "events": data.events,
-                "functions": summarize(data, main_totals),
+                "functions": summarize(data, main_totals, wildcards.algorithm in FUNCTION_ALGORITHMS),
                 "parts": len(files),
                 "command": " ".join(cmd),
                 "provenance": ctx.provenance(render._dataset_sha(input)).as_dict(),

@@ -65,7 +65,7 @@ properties:
     uniqueItems: true
     items:
       enum: [table_7_1, table_7_2, table_7_3, table_7_4, table_7_5, table_8_1, table_8_2, table_8_3, evf_vs_teste,
-             papi, claims, image_error]
+             memory, miss_rates, papi, claims, image_error]
     default: []
   figures:
     description: figures to write under results/figures/ (PDF and PNG each), by the "analysis" stage
@@ -120,6 +120,15 @@ properties:
         type: integer
         minimum: 1
         default: 1
+      memory_limit:
+        description: >
+          `tetcast render --memory-limit` of each measured frame (e.g. 16G): a frame whose estimated
+          bytes exceed it is refused before it allocates, and its JSON records the refusal with the
+          estimate (the tables mark it; the memory claims use the estimate, marked as such); empty:
+          tetcast's default (8 GiB or half of MemTotal)
+        type: string
+        pattern: "^(?:|[0-9.]+ ?[A-Za-z]*)$"
+        default: ""
       figure:
         description: >
           the renderings of Figure 7.2: these datasets with their own scenes (configs/scenes/<dataset>.yaml)
@@ -196,9 +205,13 @@ properties:
         items: {type: integer, minimum: 1, maximum: 65536}
         default: []
       algorithms:
+        description: >
+          evfray and evfray-teste give the thesis's functions (Tables 8.2, 8.3, the EVF-Ray/Teste
+          difference); vfray and meray only the frame's and the program's totals (whole volume), for
+          the miss rates of section 7.4 (the miss_rates table)
         type: array
         uniqueItems: true
-        items: {enum: [evfray, evfray-teste]}
+        items: {enum: [evfray, evfray-teste, vfray, meray]}
         default: [evfray, evfray-teste]
       subsets:
         description: >
@@ -222,7 +235,7 @@ properties:
           (e.g. evfray-teste/faces32/host); each is marked missing with this reason in the tables
         type: array
         uniqueItems: true
-        items: {type: string, pattern: "^(evfray|evfray-teste)/(whole|faces32)/(thesis|host)$"}
+        items: {type: string, pattern: "^(evfray|evfray-teste|vfray|meray)/(whole|faces32)/(thesis|host)$"}
         default: []
       crosscheck_size:
         description: >
