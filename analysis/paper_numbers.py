@@ -177,20 +177,24 @@ def evf_vs_teste_numbers(tables_dir: Path, configured: bool) -> dict[str, Value]
 
 
 def claims_numbers(tables_dir: Path, configured: bool) -> dict[str, Value]:
+    """Counts of the claims table's verdicts, by row (a check); ``claims.claims`` is the number of
+    the thesis's claims they check (27a and 27b are one claim). A verdict's detail ("not checked in
+    this run: needs configs/claims.yaml") is left out of its count's name."""
     path = tables_dir / "claims.csv"
     if not configured or not path.is_file():
         reason = NOT_IN_CONFIG if not configured else "claims.csv is missing"
-        return {"claims.total": Missing(reason)}
+        return {"claims.total": Missing(reason), "claims.claims": Missing(reason)}
     rows = _read_csv(path)
     out: dict[str, Value] = {"claims.total": str(len(rows))}
+    out["claims.claims"] = str(len({(r.get("claim") or "").rstrip("abcdefgh") for r in rows}))
     counts: dict[str, int] = {}
     for r in rows:
-        verdict = (r.get("verdict") or "").strip() or "no verdict"
+        verdict = (r.get("verdict") or "").split(":", 1)[0].strip() or "no verdict"
         counts[verdict] = counts.get(verdict, 0) + 1
     for verdict, n in counts.items():
         out["claims." + verdict.replace(" ", "_")] = str(n)
     out["claims.summary"] = "; ".join(f"{v}: {n}" for v, n in sorted(counts.items(), key=lambda kv: -kv[1]))
-    for v in ("holds", "holds_partly", "fails", "not_checkable_here"):
+    for v in ("holds", "holds_partly", "fails", "not_checkable_here", "not_checked_in_this_run"):
         out.setdefault(f"claims.{v}", "0")
     return out
 

@@ -1,7 +1,9 @@
 # The thesis's full sweep (chapters 7 and 8): every available dataset, square images from 512 to
-# 8192, every algorithm, Valgrind on spx2 from 512 to 4096 in both cache geometries, repeated frames
-# for every time. Days of computing on one machine: run it on a cluster (README.md, "Running on a
-# SLURM cluster": `snakemake --profile profiles/slurm --configfile configs/thesis.yaml`).
+# 8192, every algorithm, Valgrind on spx2 from 512 to 4096 in both cache geometries (EVF-Ray and
+# Teste per function; VF-Ray and ME-Ray for their frames' miss rates), repeated frames for every
+# time. Its claims table checks every claim but the two that need the Delta Wing. Days of computing
+# on one machine: run it on a cluster (README.md, "Running on a SLURM cluster":
+# `snakemake --profile profiles/slurm --configfile configs/thesis.yaml`).
 # Keys and their meaning: configs/schema/config.schema.yaml.
 name: thesis
 data_dir: ../shared/datasets
@@ -15,6 +17,9 @@ render:
   datasets: [blunt, post, spx2, delta]
   synthetic: true
   sizes: [512, 1024, 2048, 4096, 8192]
+  # A frame estimated above this is refused and recorded with its estimate (the memory table marks
+  # it); raise it on nodes with more memory.
+  memory_limit: 16G
   figure: {algorithm: evfray, size: 2048, datasets: [blunt, post, spx2, delta]}
 bench:
   algorithms: [vfray, evfray, evfray-teste, meray, emeray, bunyk, zsweep]
@@ -25,13 +30,14 @@ bench:
 valgrind:
   dataset: spx2
   sizes: [512, 1024, 2048, 4096]
-  algorithms: [evfray, evfray-teste]
+  algorithms: [evfray, evfray-teste, vfray, meray]
   subsets: [whole, faces32]
   geometries: [thesis, host]
   crosscheck_size: 512
 analysis:
   synthetic_rows: false
-tables: [table_7_1, table_7_2, table_7_3, table_7_4, table_7_5, table_8_1, table_8_2, table_8_3, evf_vs_teste, papi, claims]
+tables: [table_7_1, table_7_2, table_7_3, table_7_4, table_7_5, table_8_1, table_8_2, table_8_3, evf_vs_teste, memory,
+         miss_rates, papi, claims]
 figures: [fig_7_1, fig_7_2, fig_8_1, fig_8_2, fig_8_3, fig_8_4, fig_8_5, fig_8_6, fig_8_7, fig_time]
 # The paper (rules/paper.smk) into paper/build/tetcast.pdf; needs TeX Live (make bootstrap-paper).
 paper:

@@ -80,3 +80,48 @@ def test_render_job_fails_cleanly_and_leaves_no_output(repo, tiny, tmp_path):
         render.render_job(ctx, SimpleNamespace(algorithm="vfray", size="8"), inp, out, log)
     assert not list(tmp_path.glob("*.json")) and not list(tmp_path.glob("*.png")) and not list(tmp_path.glob(".*"))
     assert "/bin/false render --mesh nonexistent.tcm" in Path(log[0]).read_text()
+
+
+REFUSAL = ("tetcast: refused: zsweep: this frame needs an estimated 20.41 GiB (prepared 30.0 MiB, per-frame mesh 60.0 MiB, "
+           "per-pixel 19.30 GiB, frame buffer 1.00 GiB), above the memory limit of 16.00 GiB (17179869184 B); raise it "
+           "with --memory-limit or render a smaller image")  # fmt: skip
+
+
+def test_a_refused_frame_leaves_a_refusal_record_with_the_estimate(repo, tiny, tmp_path):
+    tool = tmp_path / "refusing-tetcast"
+    tool.write_text(f"#!/bin/sh\necho '{REFUSAL}' >&2\nexit 3\n")
+    tool.chmod(0o755)
+    ctx = context(repo, tiny, tetcast=str(tool), render={"sizes": [8], "memory_limit": "16G"})
+    (tmp_path / "zsweep-8.png").write_bytes(b"an older frame's image")
+    out = SimpleNamespace(metrics=str(tmp_path / "zsweep-8.json"))
+    inp = SimpleNamespace(mesh="good.tcm", tool=str(tool))
+    log = [str(tmp_path / "r.log")]
+    render.render_job(ctx, SimpleNamespace(mesh="good", algorithm="zsweep", size="8"), inp, out, log)
+    import json
+
+    rec = json.loads(Path(out.metrics).read_text())
+    assert render.is_refusal(rec) and rec["dataset"] == "good" and rec["image"]["width"] == 8
+    assert rec["refused"]["memory_estimate_bytes"] == int(20.41 * 2**30)
+    assert rec["refused"]["memory_limit_bytes"] == 17179869184
+    assert "workflow_provenance" in rec
+    assert "--memory-limit 16G" in Path(log[0]).read_text()
+    assert not (tmp_path / "zsweep-8.png").exists()  # the older image is not this frame's
+    from analysis import measured
+
+    row = measured.frame_row(rec)
+    assert row["refused"].startswith("tetcast: refused") and pd_missing(row["memory_bytes"])
+
+
+def pd_missing(v) -> bool:
+    import pandas as pd
+
+    return v is pd.NA
+
+
+def test_valgrind_runs_other_renderers_over_the_whole_volume_only(repo, tiny):
+    ctx = context(repo, tiny, valgrind={"dataset": "good", "sizes": [8], "algorithms": ["evfray", "vfray", "meray"],
+                                        "subsets": ["whole", "faces32"], "geometries": ["thesis"]})  # fmt: skip
+    cases = valgrind.cases(ctx)
+    assert ("good", "vfray", 8, "whole", "thesis") in cases and ("good", "meray", 8, "whole", "thesis") in cases
+    assert ("good", "vfray", 8, "faces32", "thesis") not in cases
+    assert ("good", "evfray", 8, "faces32", "thesis") in cases

@@ -99,3 +99,15 @@ def test_cli_writes_the_file(tmp_path):
 @pytest.mark.parametrize("missing_dir", ["nope"])
 def test_a_missing_results_directory_is_an_error(tmp_path, missing_dir):
     assert main(["--results", str(tmp_path / missing_dir), "--out", str(tmp_path / "n.tex")]) == 1
+
+
+def test_claim_counts_group_verdicts_without_their_detail(tmp_path):
+    root = _results(tmp_path / "r")
+    (root / "tables" / "claims.csv").write_text(
+        "claim,statement,verdict\n27a,a,holds\n27b,b,fails\n5,c,not checked in this run: needs configs/claims.yaml\n"
+        "6,d,not checkable here\n"
+    )
+    numbers, _, _ = collect(root, ["claims"], [])
+    assert numbers["claims.total"] == "4" and numbers["claims.claims"] == "3"
+    assert numbers["claims.not_checked_in_this_run"] == "1" and numbers["claims.holds_partly"] == "0"
+    assert "not checked in this run: 1" in numbers["claims.summary"]

@@ -89,3 +89,16 @@ def test_command_uses_the_thesis_geometry_and_the_subset():
     assert f"--dump-before={valgrind.FRAME_START}" in cmd and f"--dump-before={valgrind.FRAME_END}" in cmd
     host = valgrind.command("tc", "m.tcm", "evfray", 512, "whole", "host", "o", "peer-vfray")
     assert not any(a.startswith("--D1=") for a in host) and host[-2:] == ["--scene", "peer-vfray"]
+
+
+VFRAY_RENDER = "tetcast::(anonymous namespace)::VfRayRenderer<float>::Render(tetcast::FrameInput const&, tetcast::Image&, tetcast::FrameStats&)"
+
+
+def test_summarize_without_the_thesis_functions_keeps_the_frame_and_main(tmp_path):
+    body = f"fn=(1) {VFRAY_RENDER}\n1 10 4 1 0\ncfn=(2) helper\ncalls=2 0\n1 90 36 3 1\nfn=(2)\n1 90 36 3 1\n"
+    data = callgrind.parse(part(tmp_path, "vfray", body))
+    s = valgrind.summarize(data, {"Ir": 500, "Dr": 200, "D1mr": 9, "DLmr": 2}, functions=False)
+    assert set(s) == {"Frame", "Main"}
+    assert s["Frame"]["incl"] == {"Ir": 100, "Dr": 40, "D1mr": 4, "DLmr": 1}
+    with pytest.raises(ValueError, match="cache-study build"):
+        valgrind.summarize(data, functions=True)  # EVF-Ray's functions are required when asked for
