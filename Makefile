@@ -174,7 +174,8 @@ test-workflow:
 	$(SNAKEMAKE) --quiet rules --configfile configs/ci.yaml --config results_dir="$$scratch/ci" --cores $(JOBS); \
 	test -n "$$(ls "$$scratch"/ci/meshes/*.info.json)"; \
 	for f in tables/table_7_2.csv tables/table_8_2.csv tables/evf_vs_teste.csv tables/claims.csv \
-	         tables/peers.csv figures/fig_7_1.pdf figures/fig_8_1.png figures/peers.png; do \
+	         tables/memory.csv tables/miss_rates.csv tables/peers.csv figures/fig_7_1.pdf figures/fig_8_1.png \
+	         figures/peers.png; do \
 	  test -s "$$scratch/ci/$$f" || { echo "test-workflow: the CI run made no $$f"; exit 1; }; \
 	done; \
 	printf '\n==> [%s] test-workflow: a finished run has nothing left to do\n' "$$(date +%T)"; \

@@ -502,7 +502,10 @@ def claim_20(t: Tables) -> Verdict:
             if not v.empty:
                 faces[d] = int(v.iloc[0])
     best_by_faces = min(faces, key=faces.get) if faces else "blunt"
-    how = f"fewest faces {best_by_faces} ({faces[best_by_faces]:,} faces, Table 7.1)" if faces else "blunt (fewest faces in the thesis's Table 7.1; no Table 7.1 in this run)"
+    if faces:
+        how = f"fewest faces {best_by_faces} ({faces[best_by_faces]:,} faces, Table 7.1)"
+    else:
+        how = "blunt (fewest faces in the thesis's Table 7.1; no Table 7.1 in this run)"
     parts, best, n = [], 0, 0
     for a in ("bunyk", "meray", "emeray", "zsweep"):
         m = _means(t, "table_7_3", f"{a}_pct", ds)

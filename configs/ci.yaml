@@ -19,12 +19,14 @@ bench:
 valgrind:
   dataset: synth-delaunay
   sizes: [32]
+  algorithms: [evfray, evfray-teste, vfray, meray]
   subsets: [whole, faces32]
   geometries: [thesis]
   crosscheck_size: 32
 analysis:
   synthetic_rows: true
-tables: [table_7_2, table_7_3, table_7_4, table_7_5, table_8_1, table_8_2, table_8_3, evf_vs_teste, papi, claims]
+tables: [table_7_2, table_7_3, table_7_4, table_7_5, table_8_1, table_8_2, table_8_3, evf_vs_teste, memory, miss_rates,
+         papi, claims]
 figures: [fig_7_1, fig_8_1, fig_8_3, fig_8_6, fig_time]
 # The peers stage end to end on a tiny mesh. CI has neither the authors' source nor the vtk wheel, so
 # their rows are marked with the reason: the path a user without them takes (not an error here).

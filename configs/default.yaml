@@ -14,7 +14,10 @@
 #   - tetcast-bench (repeated frames, median) only for EVF-Ray and Teste on spx2, whole volume
 #     (Figure 8.6's time difference needs a median; the thesis reports no time for the 32 faces);
 #     the other times are single frames of `tetcast render`, and a table row compares single frames
-#     unless every algorithm of the row has a median.
+#     unless every algorithm of the row has a median;
+#   - so the claims table names configs/claims.yaml for the claims on memory at 4096 and 8192, on
+#     VF-Ray's and ME-Ray's miss rates and on the 32-face subset's list, and configs/thesis.yaml for
+#     EME-Ray above 1024.
 # Estimate for an otherwise idle 2-core machine, from runs on spx2 at 512 here (7 frames and 2
 # benchmarks took 131 s; a Callgrind run 5-6 CPU-minutes): render about 15 minutes, bench about 4,
 # Valgrind about 12 (two runs at a time; timing jobs never run beside them), meshes about 3.
