@@ -41,7 +41,8 @@ RENDER_FUNCTION = "*Renderer<*>::Render(tetcast::FrameInput const&, tetcast::Ima
 # tetcast render calls these just before and just after the frame (apps/tetcast/cmd_render.cpp).
 FRAME_START = "tetcast::PapiCounters::Start()"
 FRAME_END = "tetcast::PapiCounters::Stop()"
-RENDER_RE = re.compile(r"::\w*Renderer<[^>]*>::Render\(tetcast::FrameInput const&, tetcast::Image&, tetcast::FrameStats&\)$")
+# Template arguments may nest (ME-Ray's is MeRayFamilyRenderer<float, ...CreatedFaces<float> >).
+RENDER_RE = re.compile(r"::\w*Renderer<.*>::Render\(tetcast::FrameInput const&, tetcast::Image&, tetcast::FrameStats&\)$")
 # VF (the rendering core) and the ray walk it runs are the thesis's vfRay; their self costs are VFSelf.
 VF_RE = re.compile(r"^void tetcast::evf::Kernel<[^>]*>::VF<")
 WALK_RE = re.compile(r"tetcast::evf::Kernel<[^>]*>::Walk<")

@@ -102,3 +102,10 @@ def test_summarize_without_the_thesis_functions_keeps_the_frame_and_main(tmp_pat
     assert s["Frame"]["incl"] == {"Ir": 100, "Dr": 40, "D1mr": 4, "DLmr": 1}
     with pytest.raises(ValueError, match="cache-study build"):
         valgrind.summarize(data, functions=True)  # EVF-Ray's functions are required when asked for
+
+
+def test_the_frame_of_a_renderer_with_nested_template_arguments_is_found():
+    meray = ("tetcast::MeRayFamilyRenderer<float, tetcast::(anonymous namespace)::CreatedFaces<float> >::Render("
+             "tetcast::FrameInput const&, tetcast::Image&, tetcast::FrameStats&)")  # fmt: skip
+    assert valgrind.RENDER_RE.search(meray)
+    assert not valgrind.RENDER_RE.search(meray + "::{lambda(unsigned long, int)#1}::operator()(unsigned long, int) const")
