@@ -191,3 +191,17 @@ def test_time_table_uses_bench_medians_when_every_algorithm_has_one():
     t = m[(m.algorithm == "evfray-teste") & (m["size"] == 32)].iloc[0]["bench_time_s"]
     assert r["evfray_s"] == pytest.approx(e) and r["source"] == "bench median of 2 (every algorithm)"
     assert r["evfray-teste_pct"] == pytest.approx(round(100 * t / e, 1))
+
+
+def test_a_refused_frame_is_a_marked_gap_in_table_7_2(tmp_path):
+    refusal = {"schema": "tetcast-refusal/1", "dataset": "synth-delaunay", "algorithm": "zsweep",
+               "image": {"width": 32, "height": 32}, "refused": {"message": "tetcast: refused: zsweep: ..."}}  # fmt: skip
+    p = tmp_path / "zsweep-32.json"
+    p.write_text(json.dumps(refusal))
+    files = [f for f in metric_files() if not f.endswith("zsweep-32.json")] + [str(p)]
+    spec = table_relative.SPECS["table_7_2"]
+    df = table_relative.build(spec, measured.load(files), [("synth-delaunay", 32)], {"synth-delaunay": None}, {}, None,
+                              RUN, ALGS)  # fmt: skip
+    r = df.iloc[0]
+    assert pd.isna(r["zsweep_pct"]) and "zsweep synth-delaunay 32: refused by the memory limit" in r["missing_reason"]
+    assert not pd.isna(r["bunyk_pct"])
