@@ -267,6 +267,21 @@ def _memory(t: Tables, dataset: str, algorithm: str, size: int, subset: str = "w
     return Memory(float(r.iloc[0]["memory_mb"]), str(r.iloc[0]["memory_basis"]).startswith("estimate"))
 
 
+def _estimate_note(t: Tables, dataset: str, algorithm: str) -> str:
+    """How far the estimate is above the ledger where both exist (the largest such frame of the
+    same dataset and algorithm): the estimate is meant as an upper bound, so a claim that uses it
+    says by how much it overstated the largest frame that was rendered."""
+    df = t.get("memory")
+    if df is None or "ledger_mb" not in df or "estimate_mb" not in df:
+        return ""
+    r = df[(df["dataset"] == dataset) & (df["algorithm"] == algorithm) & (df["subset"] == "whole")]
+    r = r[pd.to_numeric(r["ledger_mb"], errors="coerce").gt(0) & pd.to_numeric(r["estimate_mb"], errors="coerce").gt(0)]
+    if r.empty:
+        return ""
+    top = r.sort_values("size").iloc[-1]
+    return f"; {dataset} {algorithm}'s estimate was {float(top['estimate_mb']) / float(top['ledger_mb']):.1f}x its ledger at {int(top['size'])}"
+
+
 def _about(ratio: float, partly_factor: float) -> str:
     """"About equal": within SLACK holds, within ``partly_factor`` either way holds partly."""
     if abs(ratio - 1) <= SLACK:
@@ -314,7 +329,9 @@ def claim_8(t: Tables) -> Verdict:
     if v.empty:
         return Verdict(NOT_CHECKABLE, "needs ZSweep and VF-Ray at 8192 in the memory table")
     r = _in_range(v, 800, 900, True, "ZSweep memory as % of VF-Ray at 8192")
-    return Verdict(r.verdict, r.evidence + ": " + "; ".join(parts) + "; thesis 704-917% (7.0-9.2x)")
+    notes = "".join(_estimate_note(t, d, a) for d in v.index for a in ("zsweep", "vfray")
+                    if (m := _memory(t, d, a, 8192)) is not None and m.estimate)  # fmt: skip
+    return Verdict(r.verdict, r.evidence + ": " + "; ".join(parts) + "; thesis 704-917% (7.0-9.2x)" + notes)
 
 
 def claim_9(t: Tables) -> Verdict:
@@ -322,8 +339,9 @@ def claim_9(t: Tables) -> Verdict:
     z = _memory(t, "spx2", "zsweep", 8192)
     if z is None:
         return Verdict(NOT_CHECKABLE, "needs ZSweep on spx2 at 8192 in the memory table")
+    note = _estimate_note(t, "spx2", "zsweep") if z.estimate else ""
     return Verdict(_about(z.mb / 2048.0, 2.0), f"spx2 ZSweep at 8192: {z.text()} = {z.mb / 2048.0:.2f} x 2 GiB; "
-                                                "thesis 288 MB x 7.11 = 2048 MB")  # fmt: skip
+                                                f"thesis 288 MB x 7.11 = 2048 MB{note}")  # fmt: skip
 
 
 def claim_10(t: Tables) -> Verdict:

@@ -259,3 +259,15 @@ def test_a_run_without_the_data_names_the_config_that_checks_the_claim():
     assert other.loc["12", "verdict"] == "not checked in this run: needs configs/default.yaml"
     assert other.loc["5", "verdict"] == claims.NOT_CHECKABLE
     assert {claims.category(v) for v in other["verdict"]} == {claims.NOT_IN_RUN, claims.NOT_CHECKABLE}
+
+
+def test_an_estimate_used_by_a_claim_says_how_far_it_overstated_the_ledger():
+    df = pd.DataFrame([
+        {"dataset": "spx2", "algorithm": "zsweep", "size": 4096, "subset": "whole", "memory_mb": 1000.0,
+         "memory_basis": "ledger", "ledger_mb": 1000.0, "estimate_mb": 3500.0},
+        {"dataset": "spx2", "algorithm": "zsweep", "size": 8192, "subset": "whole", "memory_mb": 14000.0,
+         "memory_basis": "estimate (frame refused by the memory limit)", "ledger_mb": None, "estimate_mb": 14000.0},
+    ])  # fmt: skip
+    v = verdict("9", {"memory": df})
+    assert v.verdict == claims.FAILS and "estimate, frame refused" in v.evidence
+    assert "spx2 zsweep's estimate was 3.5x its ledger at 4096" in v.evidence
