@@ -13,10 +13,11 @@
 #     geometry, whole volume: the frame's data-read miss rates (the miss_rates table);
 #   - bench: EVF-Ray on the 32-face subset once per chapter-8 size, for its memory ledger (the
 #     computed-faces list's peak); its time is not used.
-# Cost on an otherwise idle 2-core machine, from frames measured here: VF-Ray on blunt at 4096 about
-# a CPU-minute, each size up four times that, ZSweep about three times VF-Ray; Callgrind about 6
-# CPU-minutes a run at 512, four times that per size up. Hours in all: the 8192 frames and the
-# Callgrind runs above 1024 dominate.
+# Cost, in CPU time of frames measured here: at 4096, VF-Ray and Bunyk about 50 s a frame on blunt
+# and spx2, ZSweep about 7 minutes; at 8192, VF-Ray and Bunyk about four times that, while ZSweep is
+# refused under 16G (its estimate on blunt is 34 GiB, 3.7 times its ledger at 4096) and costs
+# nothing. Callgrind about 6 CPU-minutes a run at 512, four times that per size up. Hours in all:
+# the Callgrind runs above 1024 dominate.
 name: claims
 data_dir: ../shared/datasets
 results_dir: results
