@@ -355,6 +355,11 @@ def claim_10(t: Tables) -> Verdict:
     for d in MEMORY_DATASETS:
         pts = sorted((z, m) for z in df[(df["dataset"] == d) & (df["algorithm"] == "zsweep")]["size"].dropna().astype(int)
                      if (m := _memory(t, d, "zsweep", z)) is not None)  # fmt: skip
+        # An estimate is an upper bound, not a point on the ledger's line: increments are taken
+        # between ledgers when there are three, and estimated sizes are then only named.
+        ledgers = [(z, m) for z, m in pts if not m.estimate]
+        left_out = [z for z, m in pts if m.estimate] if len(ledgers) >= 3 else []
+        pts = ledgers if len(ledgers) >= 3 else pts
         if len(pts) < 3:
             continue
         inc = [(m1.mb - m0.mb) * 2**20 / (z1 * z1 - z0 * z0) for (z0, m0), (z1, m1) in zip(pts[:-1], pts[1:])]
@@ -362,6 +367,7 @@ def claim_10(t: Tables) -> Verdict:
         dev = max(abs(x / mean - 1) for x in inc) if mean > 0 else float("inf")
         verdicts.append(HOLDS if dev <= SLACK else PARTLY if mean > 0 and all(mean / 2 <= x <= 2 * mean for x in inc) else FAILS)
         est = " (some sizes estimated)" if any(m.estimate for _, m in pts) else ""
+        est += f" ({', '.join(map(str, left_out))} left out: estimated, frame refused)" if left_out else ""
         parts.append(f"{d} {'/'.join(str(z) for z, _ in pts)}: " + ", ".join(f"{x:.1f}" for x in inc) + f" B per added pixel{est}")
     if not verdicts:
         return Verdict(NOT_CHECKABLE, "needs ZSweep at three or more sizes of a dataset in the memory table")

@@ -271,3 +271,14 @@ def test_an_estimate_used_by_a_claim_says_how_far_it_overstated_the_ledger():
     v = verdict("9", {"memory": df})
     assert v.verdict == claims.FAILS and "estimate, frame refused" in v.evidence
     assert "spx2 zsweep's estimate was 3.5x its ledger at 4096" in v.evidence
+
+
+def test_claim_10_takes_increments_between_ledgers_when_there_are_three():
+    px = {512: 512**2, 1024: 1024**2, 4096: 4096**2}
+    rows = [("blunt", "zsweep", s, 10 + 148 * p / 2**20) for s, p in px.items()]
+    rows.append(("blunt", "zsweep", 8192, 35000.0, "estimate (frame refused by the memory limit)"))
+    v = verdict("10", {"memory": memory(rows)})
+    assert v.verdict == claims.HOLDS and "8192 left out: estimated" in v.evidence
+    few = rows[:2] + rows[3:]  # two ledgers and the estimate: all three are used, and marked
+    v = verdict("10", {"memory": memory(few)})
+    assert v.verdict == claims.FAILS and "some sizes estimated" in v.evidence
