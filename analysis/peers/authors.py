@@ -30,7 +30,6 @@ tetcast writes for it (analysis/peers/authors_inputs.py). It prints "Processing 
 
 from __future__ import annotations
 
-import hashlib
 import os
 import re
 import shutil
@@ -41,7 +40,9 @@ from pathlib import Path
 
 import numpy as np
 
+from analysis.peers import source
 from analysis.peers.process import run_measured
+from analysis.peers.source import Edit, PeerSourceError, PeerUnavailable  # noqa: F401  (the peers' errors)
 
 PINNED_COMMIT = "3c2821023fda4c6189a09f2648fcb962c110e7ec"
 PUBLIC_REPOSITORY = "https://github.com/idvr/vfray"
@@ -51,26 +52,8 @@ MAKEFILE = "MakefileCPU"
 PHASES = 7  # "Processing time" lines the program prints; the last is the ray-cast kernel
 
 
-class PeerUnavailable(RuntimeError):
-    """The peer cannot be run here (no source, wrong commit, patch does not apply, build failed);
-    its rows are marked with this message."""
-
-
-class PeerSourceError(RuntimeError):
-    """A source was given but cannot be used (missing, not git, another commit): an error whatever
-    ``strict`` says, since the user asked for this peer and would otherwise get rows marked absent."""
-
-
 class PeerRunFailed(RuntimeError):
     """One run of the peer crashed, hung past its time limit or wrote no image."""
-
-
-@dataclass(frozen=True)
-class Edit:
-    file: str
-    anchor: str  # a whole line of the pinned source (stripped), which must occur exactly once
-    replacement: str  # the lines that replace it
-    why: str
 
 
 EDITS = (
@@ -93,44 +76,23 @@ EDITS = (
 
 def edits_digest() -> str:
     """Identifies the edits, so that a build made with other edits is rebuilt."""
-    h = hashlib.sha256()
-    for e in EDITS:
-        h.update(f"{e.file}\0{e.anchor}\0{e.replacement}\0".encode())
-    return h.hexdigest()[:12]
+    return source.edits_digest(EDITS)
 
 
 # --- where the source comes from ------------------------------------------------------------------
 
+SOURCE = source.PinnedSource(what="authors' source", commit=PINNED_COMMIT, env=SOURCE_ENV,
+                             config_key="peers.authors.source", repository=PUBLIC_REPOSITORY)
+
+
 def source_from(configured: str | None, environ: Mapping[str, str] = os.environ) -> str | None:
     """The configured source wins over the environment variable; None when neither is set."""
-    for value in (configured, environ.get(SOURCE_ENV)):
-        if value not in (None, ""):
-            return str(value)
-    return None
+    return SOURCE.from_settings(configured, environ)
 
 
-def _git(source: Path, *args: str) -> subprocess.CompletedProcess:
-    """git on a checkout (``source/.git``) or on a bare repository or mirror (``source`` itself)."""
-    where = ["-C", str(source)] if (source / ".git").exists() else ["--git-dir", str(source)]
-    return subprocess.run(["git", *where, *args], capture_output=True, text=True)
-
-
-def check_source(source: str | os.PathLike[str]) -> Path:
-    """The source folder if it is a git checkout or repository whose HEAD is the pinned commit;
-    PeerSourceError naming what is wrong otherwise."""
-    src = Path(source).expanduser()
-    if not src.exists():
-        raise PeerSourceError(f"authors' source {src} does not exist (set peers.authors.source or "
-                              f"{SOURCE_ENV} to a checkout or mirror of {PUBLIC_REPOSITORY})")
-    proc = _git(src, "rev-parse", "HEAD")
-    if proc.returncode != 0:
-        raise PeerSourceError(f"authors' source {src} is not a git checkout or repository, so its commit cannot "
-                              f"be checked: {(proc.stderr.strip().splitlines() or ['git failed'])[-1]}")
-    head = proc.stdout.strip()
-    if head != PINNED_COMMIT:
-        raise PeerSourceError(f"authors' source {src} is at commit {head}, but tetcast's edits and inputs are "
-                              f"written for commit {PINNED_COMMIT}; check out that commit")
-    return src
+def check_source(src: str | os.PathLike[str]) -> Path:
+    """The source folder if it is at the pinned commit; PeerSourceError naming what is wrong otherwise."""
+    return SOURCE.check(src)
 
 
 def clone_public(dest: str | os.PathLike[str], timeout_s: float = 300) -> Path:
@@ -163,43 +125,16 @@ def clone_public(dest: str | os.PathLike[str], timeout_s: float = 300) -> Path:
 
 # --- building ---------------------------------------------------------------------------------------
 
-def export_source(source: Path, dest: Path) -> None:
-    """The pinned commit's files (not the work tree's, which may be edited) into ``dest``."""
-    dest.mkdir(parents=True, exist_ok=True)
-    where = ["-C", str(source)] if (source / ".git").exists() else ["--git-dir", str(source)]
-    archive = subprocess.run(["git", *where, "archive", "--format=tar", PINNED_COMMIT], capture_output=True)
-    if archive.returncode != 0:
-        raise PeerUnavailable(f"git archive of {PINNED_COMMIT} in {source} failed: "
-                              f"{archive.stderr.decode(errors='replace').strip()}")
-    untar = subprocess.run(["tar", "-x", "-C", str(dest)], input=archive.stdout, capture_output=True)
-    if untar.returncode != 0:
-        raise PeerUnavailable(f"cannot unpack the authors' source into {dest}: "
-                              f"{untar.stderr.decode(errors='replace').strip()}")
+def export_source(src: Path, dest: Path) -> None:
+    SOURCE.export(src, dest)
 
 
 def apply_edits(src_dir: str | os.PathLike[str]) -> None:
-    """Applies ``EDITS`` in place; PeerUnavailable naming the file and the line where an anchor does
-    not occur exactly once (a source that is not the pinned commit's)."""
-    src_dir = Path(src_dir)
-    texts: dict[str, list[str]] = {}
-    for e in EDITS:
-        path = src_dir / e.file
-        if e.file not in texts:
-            if not path.exists():
-                raise PeerUnavailable(f"the patch does not apply: {path} does not exist")
-            texts[e.file] = path.read_text(encoding="latin-1").split("\n")
-        lines = texts[e.file]
-        hits = [i for i, line in enumerate(lines) if line.strip() == e.anchor]
-        if len(hits) != 1:
-            raise PeerUnavailable(f"the patch does not apply: {path} has {len(hits)} lines '{e.anchor}' "
-                                  f"(expected exactly one; edit: {e.why})")
-        indent = lines[hits[0]][: len(lines[hits[0]]) - len(lines[hits[0]].lstrip())]
-        lines[hits[0]: hits[0] + 1] = [indent + r for r in e.replacement.split("\n")]
-    for name, lines in texts.items():
-        (src_dir / name).write_text("\n".join(lines), encoding="latin-1")
+    """Applies ``EDITS`` in place (source.apply_edits)."""
+    source.apply_edits(src_dir, EDITS)
 
 
-def build(source: Path, build_root: str | os.PathLike[str], size: int, log: str | os.PathLike[str],
+def build(src: Path, build_root: str | os.PathLike[str], size: int, log: str | os.PathLike[str],
           step_cap: int = 0, jobs: int = 2) -> Path:
     """The program for ``size`` x ``size`` images, built once into ``build_root/<commit>-<edits>-<size>[-capN]``
     (a folder that already holds a finished build is reused); PeerUnavailable if it does not build."""
@@ -210,7 +145,7 @@ def build(source: Path, build_root: str | os.PathLike[str], size: int, log: str 
         return binary
     tmp = folder.with_name(folder.name + ".partial")
     shutil.rmtree(tmp, ignore_errors=True)
-    export_source(source, tmp)
+    export_source(src, tmp)
     apply_edits(tmp)
     defines = f"-DWIDTH_RES={size} -DHEIGHT_RES={size}" + (f" -DTETCAST_PEER_STEP_CAP={step_cap}" if step_cap else "")
     # INCLUDES is part of the makefile's FLAGS: the defines ride on it, the authors' flags stay.

@@ -45,7 +45,6 @@ the demo's integration model, which no input can change.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 import re
@@ -61,8 +60,9 @@ from typing import Any
 import numpy as np
 
 from analysis.atomic import write_text
-from analysis.peers import authors, authors_inputs
-from analysis.peers.authors import Edit, PeerRunFailed, PeerSourceError, PeerUnavailable
+from analysis.peers import authors, authors_inputs, source
+from analysis.peers.authors import PeerRunFailed
+from analysis.peers.source import Edit, PeerSourceError, PeerUnavailable  # noqa: F401  (the peers' errors)
 from analysis.peers.process import run_measured
 
 PINNED_COMMIT = "39feaf055836997009049b95cc6d54cb85c15e73"
@@ -110,84 +110,35 @@ DIFFERENCES = (
 def edits_digest() -> str:
     """Identifies the edits, the flags, the compiled sources and the driver, so that a build made
     with any other is rebuilt."""
-    h = hashlib.sha256()
-    for e in EDITS:
-        h.update(f"{e.file}\0{e.anchor}\0{e.replacement}\0".encode())
-    h.update("\0".join((CXX, *CXXFLAGS, *RENDERER_SOURCES)).encode())
-    h.update(DRIVER.read_bytes())
-    return h.hexdigest()[:12]
+    return source.edits_digest(EDITS, "\0".join((CXX, *CXXFLAGS, *RENDERER_SOURCES)).encode(), DRIVER.read_bytes())
 
 
 # --- where the source comes from ------------------------------------------------------------------
 
+SOURCE = source.PinnedSource(what="ZSweep source", commit=PINNED_COMMIT, env=SOURCE_ENV,
+                             config_key="peers.zsweep_orig.source", repository=PUBLIC_REPOSITORY,
+                             written_for="edits and driver")
+
+
 def source_from(configured: str | None, environ: Mapping[str, str] = os.environ) -> str | None:
     """The configured source wins over the environment variable; None when neither is set."""
-    for value in (configured, environ.get(SOURCE_ENV)):
-        if value not in (None, ""):
-            return str(value)
-    return None
+    return SOURCE.from_settings(configured, environ)
 
 
-def _git_where(source: Path) -> list[str]:
-    """A checkout (``source/.git``) or a bare repository or mirror (``source`` itself)."""
-    return ["-C", str(source)] if (source / ".git").exists() else ["--git-dir", str(source)]
-
-
-def check_source(source: str | os.PathLike[str]) -> Path:
-    """The source folder if it is a git checkout or repository whose HEAD is the pinned commit;
-    PeerSourceError naming what is wrong otherwise."""
-    src = Path(source).expanduser()
-    if not src.exists():
-        raise PeerSourceError(f"ZSweep source {src} does not exist (set peers.zsweep_orig.source or {SOURCE_ENV} "
-                              f"to a checkout or mirror of {PUBLIC_REPOSITORY})")
-    proc = subprocess.run(["git", *_git_where(src), "rev-parse", "HEAD"], capture_output=True, text=True)
-    if proc.returncode != 0:
-        raise PeerSourceError(f"ZSweep source {src} is not a git checkout or repository, so its commit cannot be "
-                              f"checked: {(proc.stderr.strip().splitlines() or ['git failed'])[-1]}")
-    head = proc.stdout.strip()
-    if head != PINNED_COMMIT:
-        raise PeerSourceError(f"ZSweep source {src} is at commit {head}, but tetcast's edits and driver are written "
-                              f"for commit {PINNED_COMMIT}; check out that commit")
-    return src
+def check_source(src: str | os.PathLike[str]) -> Path:
+    """The source folder if it is at the pinned commit; PeerSourceError naming what is wrong otherwise."""
+    return SOURCE.check(src)
 
 
 # --- building ---------------------------------------------------------------------------------------
 
-def export_source(source: Path, dest: Path) -> None:
-    """The pinned commit's files (not a work tree's, which may be edited) into ``dest``."""
-    dest.mkdir(parents=True, exist_ok=True)
-    archive = subprocess.run(["git", *_git_where(source), "archive", "--format=tar", PINNED_COMMIT],
-                             capture_output=True)
-    if archive.returncode != 0:
-        raise PeerUnavailable(f"git archive of {PINNED_COMMIT} in {source} failed: "
-                              f"{archive.stderr.decode(errors='replace').strip()}")
-    untar = subprocess.run(["tar", "-x", "-C", str(dest)], input=archive.stdout, capture_output=True)
-    if untar.returncode != 0:
-        raise PeerUnavailable(f"cannot unpack the ZSweep source into {dest}: "
-                              f"{untar.stderr.decode(errors='replace').strip()}")
+def export_source(src: Path, dest: Path) -> None:
+    SOURCE.export(src, dest)
 
 
 def apply_edits(src_dir: str | os.PathLike[str], edits: Sequence[Edit] = EDITS) -> None:
-    """Applies ``edits`` in place; PeerUnavailable naming the file and the line where an anchor does
-    not occur exactly once (a source that is not the pinned commit's)."""
-    src_dir = Path(src_dir)
-    texts: dict[str, list[str]] = {}
-    for e in edits:
-        path = src_dir / e.file
-        if e.file not in texts:
-            if not path.exists():
-                raise PeerUnavailable(f"the patch does not apply: {path} does not exist")
-            texts[e.file] = path.read_text(encoding="latin-1").split("\n")
-        lines = texts[e.file]
-        hits = [i for i, line in enumerate(lines) if line.strip() == e.anchor]
-        if len(hits) != 1:
-            raise PeerUnavailable(f"the patch does not apply: {path} has {len(hits)} lines '{e.anchor}' "
-                                  f"(expected exactly one; edit: {e.why})")
-        line = lines[hits[0]]
-        indent = line[: len(line) - len(line.lstrip())]
-        lines[hits[0]: hits[0] + 1] = [indent + r for r in e.replacement.split("\n")]
-    for name, lines in texts.items():
-        (src_dir / name).write_text("\n".join(lines), encoding="latin-1")
+    """Applies ``edits`` in place (source.apply_edits)."""
+    source.apply_edits(src_dir, edits)
 
 
 def _compile(cmd: list[str], cwd: Path) -> tuple[list[str], int, str]:
@@ -195,7 +146,7 @@ def _compile(cmd: list[str], cwd: Path) -> tuple[list[str], int, str]:
     return cmd, proc.returncode, proc.stdout + proc.stderr
 
 
-def build(source: Path, build_root: str | os.PathLike[str], log: str | os.PathLike[str], jobs: int = 2) -> Path:
+def build(src: Path, build_root: str | os.PathLike[str], log: str | os.PathLike[str], jobs: int = 2) -> Path:
     """The driver linked with the renderer, built once into ``build_root/<commit>-<digest>`` (a
     folder that already holds a finished build is reused); PeerUnavailable if it does not build."""
     folder = Path(build_root) / f"{PINNED_COMMIT[:12]}-{edits_digest()}"
@@ -204,7 +155,7 @@ def build(source: Path, build_root: str | os.PathLike[str], log: str | os.PathLi
         return binary
     tmp = folder.with_name(folder.name + ".partial")
     shutil.rmtree(tmp, ignore_errors=True)
-    export_source(source, tmp / "src")
+    export_source(src, tmp / "src")
     apply_edits(tmp / "src")
     obj = tmp / "obj"
     obj.mkdir()
