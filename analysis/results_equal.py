@@ -23,8 +23,8 @@ What "equal" means, file by file (paths relative to each results directory):
   numbers are masked too (the CSV carries the values);
 * ``figures/**``: present in both, and PNGs of the same pixel size (a figure may plot times, so its
   numbers are checked through the tables instead);
-* Callgrind's results (`LAYOUT_DEPENDENT`: ``valgrind/**``, the cache tables 8.1 to 8.3 and EVF-Ray
-  against Teste): numbers equal within 5% or 256 (whichever is larger), text equal, raw
+* Callgrind's results (`LAYOUT_DEPENDENT`: ``valgrind/**``, the cache tables 8.1 to 8.3, EVF-Ray
+  against Teste and the miss-rate table): numbers equal within 5% or 256 (whichever is larger), text equal, raw
   ``.callgrind.gz`` files only present. The simulated caches see the program's addresses, and the
   stack and heap of a process start elsewhere when its environment differs (a SLURM job has other
   variables than a local job), so miss counts move by a few percent between runs while the
@@ -67,7 +67,7 @@ _VERDICT = re.compile(r"\b(holds partly|holds|fails)\b")
 # Files whose numbers come from Callgrind's cache simulation (see the module's docstring).
 LAYOUT_DEPENDENT = (
     re.compile(r"^valgrind/"),
-    re.compile(r"^tables/(table_8_[0-9]+|evf_vs_teste)\.[a-z]+$"),
+    re.compile(r"^tables/(table_8_[0-9]+|evf_vs_teste|miss_rates)\.[a-z]+$"),
 )
 LAYOUT_RELATIVE = 0.05
 LAYOUT_ABSOLUTE = 256

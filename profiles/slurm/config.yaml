@@ -107,6 +107,27 @@ set-resources:
   performance_ir:
     runtime: 720
     mem_mb: 16000
+  performance_ir_authors:
+    runtime: 720
+    mem_mb: 16000
+  # the peers (rules/peers.smk): each timing job runs every peer and renderer round after round,
+  # a timing job; the builds compile small programs; the reference frames take every core
+  peers_time:
+    runtime: 720
+    mem_mb: 16000
+    slurm_extra: "'--exclusive'"
+  peers_build_authors:
+    runtime: 20
+    mem_mb: 2000
+  peers_build_zsweep_orig:
+    runtime: 20
+    mem_mb: 2000
+  peers_inputs:
+    runtime: 20
+    mem_mb: 8000
+  peers_reference:
+    runtime: 240
+    mem_mb: 8000
   # stage tables (rules/tables.smk)
   table_7_1:
     runtime: 10

@@ -151,3 +151,15 @@ def test_cache_table_counts_either_side_of_a_thousand_are_equal_in_latex(tmp_pat
     (b / "tables" / "table_8_2.tex").write_text("    3 & CmpFc & many & 4 & -- \\\\\n")
     (diff,) = compare_dirs(a, b)
     assert diff.startswith("tables/table_8_2.tex:1:")
+
+
+def test_the_miss_rate_table_is_compared_within_the_layout_tolerance(tmp_path):
+    """Its misses come from Callgrind's simulated caches, which move a few percent between a local
+    and a SLURM job (other environment, other addresses)."""
+    a, b = tmp_path / "a", tmp_path / "b"
+    for root, d1mr in ((a, "12444"), (b, "12659")):
+        (root / "tables").mkdir(parents=True)
+        (root / "tables" / "miss_rates.csv").write_text(f"algorithm,d1mr\nvfray,{d1mr}\n")
+    assert compare_dirs(a, b) == []
+    (b / "tables" / "miss_rates.csv").write_text("algorithm,d1mr\nvfray,20000\n")
+    assert compare_dirs(a, b)
