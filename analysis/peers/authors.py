@@ -227,15 +227,21 @@ def read_ppm(path: str | os.PathLike[str]) -> np.ndarray:
     return pixels.reshape(h, w, 3).copy()
 
 
+def run_folder(inputs_dir: str | os.PathLike[str], work_dir: str | os.PathLike[str]) -> Path:
+    """``work_dir`` made anew with ``run/`` to run in and ``tet_offs/`` beside it pointing at the
+    inputs: the program reads ../tet_offs/NAME.* relative to where it runs."""
+    work = Path(work_dir)
+    shutil.rmtree(work, ignore_errors=True)
+    (work / "run").mkdir(parents=True)
+    os.symlink(Path(inputs_dir).resolve(), work / "tet_offs")
+    return work
+
+
 def run(binary: Path, inputs_dir: str | os.PathLike[str], name: str, work_dir: str | os.PathLike[str],
         time_limit_s: float, log: str | os.PathLike[str]) -> AuthorsRun:
     """One run of the program on ``inputs_dir/NAME.*`` in ``work_dir`` (made anew), within
     ``time_limit_s`` of wall time; PeerRunFailed with the reason if it crashes, hangs or writes no image."""
-    work = Path(work_dir)
-    shutil.rmtree(work, ignore_errors=True)
-    (work / "run").mkdir(parents=True)
-    # The program reads ../tet_offs/NAME.* relative to where it runs.
-    os.symlink(Path(inputs_dir).resolve(), work / "tet_offs")
+    work = run_folder(inputs_dir, work_dir)
     m = run_measured([str(binary.resolve()), name], cwd=work / "run", time_limit_s=time_limit_s)
     with open(log, "a", encoding="utf-8") as f:
         f.write(f"$ (cd {work / 'run'} && {binary} {name})\n{m.output}(exit status {m.returncode}, "
@@ -265,10 +271,7 @@ def callgrind_kernel(binary: Path, inputs_dir: str | os.PathLike[str], name: str
     {event: count}; PeerRunFailed if the run fails."""
     from analysis import callgrind
 
-    work = Path(work_dir)
-    shutil.rmtree(work, ignore_errors=True)
-    (work / "run").mkdir(parents=True)
-    os.symlink(Path(inputs_dir).resolve(), work / "tet_offs")
+    work = run_folder(inputs_dir, work_dir)
     out = work / "callgrind.out"
     cmd = ["valgrind", "--tool=callgrind", f"--toggle-collect={KERNEL_FUNCTION}", f"--callgrind-out-file={out}",
            str(binary.resolve()), name]

@@ -22,6 +22,10 @@ class Measured:
     peak_rss_bytes: int
     timed_out: bool
 
+    def last_line(self, default: str = "no message") -> str:
+        """The last line the process printed (where a failing program says why)."""
+        return (self.output.strip().splitlines() or [default])[-1]
+
     def failure(self, what: str, time_limit_s: float) -> str | None:
         """Why the run failed, in words, or None."""
         if self.timed_out:

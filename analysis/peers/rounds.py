@@ -19,10 +19,9 @@ from __future__ import annotations
 
 import json
 import os
-import statistics
 import sys
 import tempfile
-from collections.abc import Callable, Mapping
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -30,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from analysis.atomic import atomic_path, write_text
-from analysis.peers import authors, zsweep_orig
+from analysis.peers import authors, source, zsweep_orig
 from analysis.peers.process import run_measured
 from analysis.peers.settings import AUTHORS, ZSWEEP_ORIG, PeerSettings, vtk_peer
 
@@ -135,10 +134,10 @@ class VtkParticipant(Participant):
         with open(log, "a", encoding="utf-8") as f:
             f.write(f"$ {' '.join(cmd)}\n{m.output}(exit status {m.returncode}, {m.wall_s:.3f} s wall)\n")
         if m.returncode == VTK_UNAVAILABLE_EXIT:
-            raise authors.PeerUnavailable((m.output.strip().splitlines() or ["vtk is not installed"])[-1])
+            raise authors.PeerUnavailable(m.last_line("vtk is not installed"))
         failure = m.failure(f"VTK's {self.mapper} on {Path(self.mesh).name}", self.limit)
         if failure:
-            raise authors.PeerRunFailed(f"{failure}: {(m.output.strip().splitlines() or ['no message'])[-1]}")
+            raise authors.PeerRunFailed(f"{failure}: {m.last_line()}")
         if not out.exists() or not png.exists():
             raise authors.PeerRunFailed(f"VTK's {self.mapper} wrote no result or no image; see {log}")
         r = json.loads(out.read_text(encoding="utf-8"))
@@ -169,7 +168,7 @@ class TetcastParticipant(Participant):
             f.write(f"$ {' '.join(cmd)}\n{m.output}(exit status {m.returncode})\n")
         failure = m.failure(f"tetcast render {self.name}", self.limit)
         if failure:
-            raise authors.PeerRunFailed(f"{failure}: {(m.output.strip().splitlines() or ['no message'])[-1]}")
+            raise authors.PeerRunFailed(f"{failure}: {m.last_line()}")
         j = json.loads(metrics.read_text(encoding="utf-8"))
         counts = j.get("counts", {})
         return {"frame_wall_s": j["time_s"]["frame"], "frame_cpu_s": j["time_s"].get("frame_cpu"),
@@ -180,13 +179,7 @@ class TetcastParticipant(Participant):
 
 def authors_binary(status_file: str) -> Path:
     """The built program named by the build job's status file; PeerUnavailable with its reason."""
-    st = json.loads(Path(status_file).read_text(encoding="utf-8"))
-    if st.get("status") != "built":
-        raise authors.PeerUnavailable(st.get("reason", "the authors' code was not built"))
-    binary = Path(st["binary"])
-    if not binary.exists():
-        raise authors.PeerUnavailable(f"{binary} (built earlier) is gone; rerun the stage's build job")
-    return binary
+    return source.binary_from_status(status_file, "the authors' code")
 
 
 def participants(p: PeerSettings, j: JobInputs) -> tuple[list[Participant], dict[str, str]]:
@@ -257,11 +250,6 @@ def run_job(p: PeerSettings, j: JobInputs, out: str, log: str,
               "authors_edits": authors.edits_digest(), "zsweep_orig_commit": zsweep_orig.PINNED_COMMIT,
               "zsweep_orig_edits": zsweep_orig.edits_digest(), "zsweep_orig_differences": list(zsweep_orig.DIFFERENCES)}
     write_text(out, json.dumps(record, indent=2) + "\n")
-
-
-def median_of(runs: list[Mapping[str, Any]], key: str) -> float | None:
-    vals = [float(r[key]) for r in runs if r.get(key) is not None]
-    return statistics.median(vals) if vals else None
 
 
 # --- the build job ----------------------------------------------------------------------------------

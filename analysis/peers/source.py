@@ -8,6 +8,7 @@ Every peer built from source (the authors' code, the original ZSweep) is describ
 from __future__ import annotations
 
 import hashlib
+import json
 import os
 import subprocess
 from collections.abc import Iterable, Mapping, Sequence
@@ -117,3 +118,18 @@ class PinnedSource:
         if untar.returncode != 0:
             raise PeerUnavailable(f"cannot unpack the {self.what} into {dest}: "
                                   f"{untar.stderr.decode(errors='replace').strip()}")
+
+
+def binary_from_status(status_file: str | os.PathLike[str], what: str) -> Path:
+    """The program a peer's build job recorded as built in ``status_file``; PeerUnavailable with the
+    job's reason when it was not built, or when the record or the program is gone."""
+    try:
+        st = json.loads(Path(status_file).read_text(encoding="utf-8"))
+    except OSError:
+        raise PeerUnavailable(f"no build record {status_file} (the stage's build job did not run)") from None
+    if st.get("status") != "built":
+        raise PeerUnavailable(st.get("reason", f"{what} was not built"))
+    binary = Path(st["binary"])
+    if not binary.exists():
+        raise PeerUnavailable(f"{binary} (built earlier) is gone; rerun the stage's build job")
+    return binary

@@ -263,7 +263,7 @@ def run(binary: Path, toff: str, tf: str, size: int, work_dir: str | os.PathLike
                 f"{m.cpu_s:.3f} s CPU, {m.peak_rss_bytes} B peak RSS)\n")
     failure = m.failure(f"{PROGRAM} on {Path(toff).name}", time_limit_s)
     if failure:
-        raise PeerRunFailed(f"{failure}: {(m.output.strip().splitlines() or ['no message'])[-1]}")
+        raise PeerRunFailed(f"{failure}: {m.last_line()}")
     if not image_path.exists():
         raise PeerRunFailed(f"{PROGRAM} on {Path(toff).name} wrote no image; see {log}")
     cpu, wall = parse_frame(m.output)
@@ -310,13 +310,4 @@ def inputs_job(off: str, out_dir: str, name: str, log: str) -> None:
 
 def binary_from_status(status_file: str) -> Path:
     """The built driver named by the build job's status file; PeerUnavailable with its reason."""
-    try:
-        st = json.loads(Path(status_file).read_text(encoding="utf-8"))
-    except OSError:
-        raise PeerUnavailable(f"no build record {status_file} (the stage's build job did not run)") from None
-    if st.get("status") != "built":
-        raise PeerUnavailable(st.get("reason", "the original ZSweep was not built"))
-    binary = Path(st["binary"])
-    if not binary.exists():
-        raise PeerUnavailable(f"{binary} (built earlier) is gone; rerun the stage's build job")
-    return binary
+    return source.binary_from_status(status_file, "the original ZSweep")
