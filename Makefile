@@ -144,6 +144,13 @@ performance: build bootstrap-peers
 	$(call say,performance: configs/performance.yaml into results/tables/performance.csv/.md/.tex)
 	$(SNAKEMAKE) --configfile configs/performance.yaml --cores $(JOBS) results/tables/performance.csv results/tables/performance_summary.csv
 
+# How frame time and memory grow with the mesh (SPX and Blunt Fin refined up to 53 million tets) and
+# the image (up to 16,384 pixels a side): configs/scaling.yaml (long: see its budget note).
+.PHONY: scaling
+scaling: build
+	$(call say,scaling: configs/scaling.yaml into results/tables/scaling.csv/.md/.tex and results/figures/scaling.pdf)
+	$(SNAKEMAKE) --configfile configs/scaling.yaml --cores $(JOBS) results/tables/scaling.csv
+
 # The peers beside tetcast in the same run (the "peers" stage of PEERS_CONFIG): the authors' EVF-Ray
 # code, from a checkout or mirror given as PEERS_AUTHORS_SOURCE=PATH (never part of this repository),
 # and VTK's mappers (the vtk wheel of requirements-peers.txt, with the off-screen OpenGL packages of

@@ -42,6 +42,13 @@ HEADERS = {
     "ir_vs_authors": "authors' instructions/step ratio", "speedup": "speedup",
     "ratio_min": "ratio (min)", "ratio_median": "ratio (median)", "ratio_max": "ratio (max)",
     "ratio_basis": "ratio of", "speed_ratio": "speed ratio",
+    "steps": "tet steps", "steps_per_s": "tet steps/s", "bytes_per_tet": "bytes/tet", "bytes_per_pixel": "bytes/pixel",
+    "d1_misses_per_step": "D1 misses/step", "ll_misses_per_step": "LL misses/step", "load_s": "reading (s)",
+    "memory_estimate_bytes": "estimated bytes",
+    # fitted exponents
+    "against": "against", "fixed": "held fixed", "points": "points", "x_min": "from", "x_max": "to",
+    "exponent": "exponent", "spread_min": "least local slope", "spread_max": "greatest local slope",
+    "steps_per_s_max_over_min": "tet steps/s, greatest over least",
     # image error
     "rmse": "RMSE", "rmse_255": "RMSE (1/255)", "max_error_255": "max error (1/255)", "psnr_db": "PSNR (dB)",
     "share_over_1_255": "share over 1/255", "share_within_2": "share within 2/255", "pixels_lost": "pixels lost",

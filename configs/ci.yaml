@@ -38,3 +38,13 @@ peers:
   rounds: 2
   strict: false
   vtk: {mappers: [bunyk-linear], frames: 1}   # where the vtk wheel is installed: one quick mapper
+# The scaling stage end to end on the synthetic meshes (each its own family: the fits against tets
+# are rows marked with their too few points; against the image, three sizes of synth-delaunay).
+scaling:
+  algorithms: [evfray-fast, evfray]
+  meshes: [synth-cube, synth-delaunay]
+  mesh_size: 32
+  image_meshes: [synth-delaunay]
+  sizes: [16, 32, 64]
+  max_size: {evfray: 32}
+  callgrind: {meshes: [synth-delaunay], size: 16, algorithms: [evfray-fast]}

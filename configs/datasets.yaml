@@ -18,14 +18,14 @@ datasets:
     description: >
       NASA Blunt Fin: air flow over a flat plate with a blunt fin rising from it (Mach 2.95).
       PLOT3D curvilinear grid, 40 x 32 x 32 points, single block, no iblank; scalar: density.
-    files:
+    files: &blunt_files
       - {role: grid, path: bluntfin/bluntfinxyz.bin, bytes: 491532,
          sha256: b0748b066152c7001d2979245e729da32b44eb6f171b0c49cf6ed0eb84fe0e6a}
       - {role: solution, path: bluntfin/bluntfinq.bin, bytes: 819712,
          sha256: 1fa8642d08f6bbbda6a7bc95571a06ec26afa8abac556a7330bfc74b60899397}
     build: {method: plot3d, grid: grid, solution: solution, scalar: density}
     expected: {vertices: 40960, faces: 381548, tets: 187395, boundary_faces: 13516}
-    get:
+    get: &blunt_get
       - "NASA Ames NAS data sets page, http://www.nas.nasa.gov/Resources/datasets.html (blunt.tar: blunt.x, blunt.q)"
       - "pyvista/vtk-data on GitHub, Data/bluntfinxyz.bin and Data/bluntfinq.bin (commit 126ee906165a8b2f984f08259a4a2d32cf3b3409)"
 
@@ -110,3 +110,52 @@ datasets:
     get:
       - "NASA Ames NAS data sets page, http://www.nas.nasa.gov/Resources/datasets.html (Delta Wing: delta-40.x, delta-40.q)"
       - "VisIt's test data, data/PLOT3D_test_data.tar.gz in visit-dav/visit (Git LFS; LFS oid sha256 de4d4facb51de022e69611ebaf900fc2643156479e3b17a036a665c48648903b), PLOT3D_test_data/DeltaWing/"
+
+  # Refined meshes for the scaling stage (configs/scaling.yaml), named like spx2 by their levels of 1:8
+  # subdivision (8 times the tets a level): the same raw files, past the sizes the thesis measured.
+  spx1:
+    thesis_name: null
+    thesis_table_7_1: null
+    description: The small SPX refined once (1:8), between the small SPX and the thesis's SPX.
+    files: *spx_files
+    build: {method: refine, from: spx, levels: 1}
+    expected: {vertices: 20108, faces: 212496, tets: 103488, boundary_faces: 11040}
+    get: *spx_get
+
+  spx3:
+    thesis_name: null
+    thesis_table_7_1: null
+    description: The small SPX refined three times (1:8), the thesis's SPX refined once more.
+    files: *spx_files
+    build: {method: refine, from: spx, levels: 3}
+    expected: {vertices: 1148432, faces: 13334784, tets: 6623232, boundary_faces: 176640}
+    get: *spx_get
+
+  spx4:
+    thesis_name: null
+    thesis_table_7_1: null
+    description: >
+      The small SPX refined four times (1:8): 53 million tets, a 1.1 GB mesh file; about 3.3 GB of
+      memory to build and 5 GB to render with evfray-fast.
+    files: *spx_files
+    build: {method: refine, from: spx, levels: 4}
+    expected: {vertices: 9008416, faces: 106324992, tets: 52985856, boundary_faces: 706560}
+    get: *spx_get
+
+  blunt1:
+    thesis_name: null
+    thesis_table_7_1: null
+    description: Blunt Fin refined once (1:8).
+    files: *blunt_files
+    build: {method: refine, from: blunt, levels: 1}
+    expected: {vertices: 276072, faces: 3025352, tets: 1499160, boundary_faces: 54064}
+    get: *blunt_get
+
+  blunt2:
+    thesis_name: null
+    thesis_table_7_1: null
+    description: Blunt Fin refined twice (1:8), 12 million tets.
+    files: *blunt_files
+    build: {method: refine, from: blunt, levels: 2}
+    expected: {vertices: 2078335, faces: 24094688, tets: 11993280, boundary_faces: 216256}
+    get: *blunt_get

@@ -77,7 +77,7 @@ def bench_job(ctx: Context, wildcards: Any, input: Any, output: Any, log: Any) -
         render.run_logged(cmd, log[0])
         with open(tmp, encoding="utf-8") as f:
             data = json.load(f)
-        data["workflow_provenance"] = ctx.provenance(render._dataset_sha(input)).as_dict()
+        data["workflow_provenance"] = ctx.provenance(render.dataset_sha(input)).as_dict()
         data["workflow_case"] = {"mesh": wildcards.mesh, "algorithm": wildcards.algorithm,
                                  "size": int(wildcards.size), "subset": wildcards.subset}  # fmt: skip
         atomic.write_text(tmp, json.dumps(data, indent=2) + "\n")

@@ -112,8 +112,8 @@ def render_job(ctx: Context, wildcards: Any, input: Any, output: Any, log: Any) 
     try:
         with atomic.atomic_path(output.metrics) as tmp_metrics:
             cmd = render_command(ctx, input.mesh, wildcards.algorithm, wildcards.size, str(tmp_metrics), str(tmp_image))
-            refusal = _run_refusable(cmd, log[0])
-            provenance = ctx.provenance(_dataset_sha(input)).as_dict()
+            refusal = run_refusable(cmd, log[0])
+            provenance = ctx.provenance(dataset_sha(input)).as_dict()
             if refusal is not None:
                 record = refusal_record(refusal, wildcards.mesh, wildcards.algorithm, int(wildcards.size))
                 record["workflow_provenance"] = provenance
@@ -131,7 +131,7 @@ def render_job(ctx: Context, wildcards: Any, input: Any, output: Any, log: Any) 
         tmp_image.unlink(missing_ok=True)
 
 
-def _run_refusable(cmd: list[str], log_path: str) -> str | None:
+def run_refusable(cmd: list[str], log_path: str) -> str | None:
     """Runs ``cmd`` logged; returns tetcast's refusal message if it refused the frame (exit 3),
     None if it succeeded; any other failure raises, naming the log."""
     with open(log_path, "a", encoding="utf-8") as log:
@@ -175,7 +175,7 @@ def is_refusal(record: dict[str, Any]) -> bool:
     return record.get("schema") == REFUSAL_SCHEMA
 
 
-def _dataset_sha(input: Any) -> str:
+def dataset_sha(input: Any) -> str:
     from analysis.provenance import not_applicable
 
     if hasattr(input, "checksums") and input.checksums:

@@ -209,7 +209,7 @@ def valgrind_job(ctx: Context, wildcards: Any, input: Any, output: Any, log: Any
                 "functions": summarize(data, main_totals, wildcards.algorithm in FUNCTION_ALGORITHMS),
                 "parts": len(files),
                 "command": " ".join(cmd),
-                "provenance": ctx.provenance(render._dataset_sha(input)).as_dict(),
+                "provenance": ctx.provenance(render.dataset_sha(input)).as_dict(),
             }
             with gzip.open(tmp_raw, "wb") as dst:
                 for p in files:  # the parts one after the other, as callgrind_annotate reads them

@@ -391,6 +391,69 @@ properties:
       scene: {type: string, minLength: 1, default: peer-vfray}
       binary: {type: string, minLength: 1, default: build/bin/tetcast-bench, description: "relative to the repository"}
       callgrind_size: {type: integer, minimum: 1, maximum: 65536, default: 256}
+  scaling:
+    description: >
+      stage "scaling" (analysis/scaling/, `make scaling`): frame time and memory of each renderer as the
+      mesh and the image grow, Callgrind's instructions and simulated misses a tet step, fitted exponents,
+      into tables/scaling.{csv,md,tex}, tables/scaling_fits.{csv,md,tex} and figures/scaling.{pdf,png}
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      algorithms:
+        description: renderers measured; empty leaves the stage out
+        type: array
+        uniqueItems: true
+        items: {$ref: "#/$defs/algorithm"}
+        default: []
+      meshes:
+        description: the sweep against the mesh (datasets or synth-NAME meshes of `datasets`), each at mesh_size
+        type: array
+        uniqueItems: true
+        items: {type: string, pattern: "^[a-z][a-z0-9-]*$"}
+        default: []
+      mesh_size: {type: integer, minimum: 1, maximum: 65536, default: 1024}
+      image_meshes:
+        description: the sweep against the image, each mesh at every size of sizes
+        type: array
+        uniqueItems: true
+        items: {type: string, pattern: "^[a-z][a-z0-9-]*$"}
+        default: []
+      sizes:
+        type: array
+        uniqueItems: true
+        items: {type: integer, minimum: 1, maximum: 65536}
+        default: []
+      threads: {type: integer, minimum: 1, maximum: 1024, default: 1}
+      scene: {type: string, minLength: 1, default: peer-vfray}
+      memory_limit:
+        description: a frame estimated above this is refused before it allocates and its row says so (tetcast --memory-limit)
+        type: string
+        pattern: "^(?:|[0-9.]+ ?[A-Za-z]*)$"
+        default: 16G
+      max_size:
+        description: per renderer, the largest image side run; larger cases are rows marked not run (the time budget)
+        type: object
+        additionalProperties: {type: integer, minimum: 1}
+        default: {}
+      callgrind:
+        description: Callgrind with cache simulation (host geometry) on these meshes at one size, single thread
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          meshes:
+            type: array
+            uniqueItems: true
+            items: {type: string, pattern: "^[a-z][a-z0-9-]*$"}
+            default: []
+          size: {type: integer, minimum: 1, maximum: 65536, default: 256}
+          algorithms:
+            description: renderers run under Callgrind (empty - the stage's algorithms)
+            type: array
+            uniqueItems: true
+            items: {$ref: "#/$defs/algorithm"}
+            default: []
   peers:
     description: >
       stage "peers" (analysis/peers/, `make peers`): the authors' EVF-Ray code and VTK's mappers timed beside
