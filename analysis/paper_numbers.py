@@ -48,12 +48,16 @@ PAPER_TABLES = {
     "papi": "PAPI counters",
     "claims": "Claims",
     "performance_summary": "Performance on the authors' scene",
+    "scaling_fits": "Cost as the work grows",
 }
 # Tables of stages that run from a config of their own (`make performance`): shown when the results
 # directory has them, whatever the config of the paper's run (their rows carry their own provenance),
 # else a gap saying what makes them.
 OPTIONAL_TABLES = {"performance_summary": "run `make performance` (configs/performance.yaml)",
-                   "peers": "run `make peers` (the peers stage of configs/performance.yaml)"}
+                   "peers": "run `make peers` (the peers stage of configs/performance.yaml)",
+                   "scaling_fits": "run `make scaling` (configs/scaling.yaml)"}
+# Figures of such stages, likewise.
+OPTIONAL_FIGURES = {"scaling": "run `make scaling` (configs/scaling.yaml)"}
 PAPER_FIGURES = {
     "fig_7_1": "Figure 7.1",
     "fig_7_2": "Figure 7.2",
@@ -65,6 +69,7 @@ PAPER_FIGURES = {
     "fig_8_6": "Figure 8.6",
     "fig_8_7": "Figure 8.7",
     "fig_time": "time figure, not in the thesis",
+    "scaling": "scaling figure, not in the thesis",
 }
 PROVENANCE = ("git_commit", "git_dirty", "config", "compiler", "cpu", "date")
 
@@ -293,6 +298,38 @@ def peer_numbers(tables_dir: Path) -> dict[str, Value]:
     return out
 
 
+# scaling.<key>: evfray-fast's growth from the scaling stage's tables (``make scaling``).
+SCALING_RENDERER = "evfray-fast"
+
+
+def scaling_numbers(tables_dir: Path) -> dict[str, Value]:
+    """``scaling.fast.*``: evfray-fast's exponents against pixels and tets and its spread of tet steps a
+    second (the first family and image mesh of the fits table), and its largest measured frame (tets,
+    size, seconds, bytes a tet); each Missing with the reason where the stage has not run."""
+    fits_path, rows_path = tables_dir / "scaling_fits.csv", tables_dir / "scaling.csv"
+    why = Missing(f"not in the results: {OPTIONAL_TABLES['scaling_fits']}")
+    keys = ("tets_exponent", "pixels_exponent", "steps_spread", "largest_tets", "largest_size", "largest_frame_s",
+            "largest_bytes_per_tet")
+    out: dict[str, Value] = {f"scaling.fast.{k}": why for k in keys}
+    if not fits_path.is_file() or not rows_path.is_file():
+        return out
+    fits = [r for r in _read_csv(fits_path) if r.get("algorithm") == SCALING_RENDERER and _float(r.get("exponent")) is not None]
+    for against, key in (("tets", "tets_exponent"), ("pixels", "pixels_exponent")):
+        sel = [r for r in fits if r.get("against") == against]
+        if sel:
+            out[f"scaling.fast.{key}"] = _fmt(_float(sel[0]["exponent"]), 2)
+            if against == "tets" and _float(sel[0].get("steps_per_s_max_over_min")) is not None:
+                out["scaling.fast.steps_spread"] = _fmt(_float(sel[0]["steps_per_s_max_over_min"]), 2)
+    measured = [r for r in _read_csv(rows_path) if r.get("algorithm") == SCALING_RENDERER and r.get("status") == "measured"]
+    if measured:
+        big = max(measured, key=lambda r: (int(r["tets"]), int(r["size"])))
+        out["scaling.fast.largest_tets"] = f"{int(big['tets']):,}".replace(",", "{,}")
+        out["scaling.fast.largest_size"] = big["size"]
+        out["scaling.fast.largest_frame_s"] = _fmt(_float(big["frame_s"]), 1)
+        out["scaling.fast.largest_bytes_per_tet"] = _fmt(_float(big["bytes_per_tet"]), 1)
+    return out
+
+
 def mesh_numbers(meshes_dir: Path) -> dict[str, Value]:
     infos = sorted(meshes_dir.glob("*.info.json")) if meshes_dir.is_dir() else []
     if not infos:
@@ -321,6 +358,7 @@ def collect(results: Path, tables: Iterable[str], figures: Iterable[str]) -> tup
     numbers |= size_numbers(tables_dir, tables)
     numbers |= performance_numbers(tables_dir)
     numbers |= peer_numbers(tables_dir)
+    numbers |= scaling_numbers(tables_dir)
     numbers["run.tables"] = str(len(tables))
     numbers["run.figures"] = str(len(figures))
 
@@ -338,7 +376,9 @@ def collect(results: Path, tables: Iterable[str], figures: Iterable[str]) -> tup
     figure_files: dict[str, Value] = {}
     for f in PAPER_FIGURES:
         path = results / "figures" / f"{f}.pdf"
-        if f not in figures:
+        if f in OPTIONAL_FIGURES and f not in figures:
+            figure_files[f] = str(path.resolve()) if path.is_file() else Missing(f"not in the results: {OPTIONAL_FIGURES[f]}")
+        elif f not in figures:
             figure_files[f] = Missing(NOT_IN_CONFIG)
         elif not path.is_file():
             figure_files[f] = Missing(f"the config asks for it, but {path} is missing")

@@ -17,6 +17,7 @@
 #include "mesh/topology.h"
 #include "render/evfray_fast/evfray_fast_model.h"
 #include "render/evfray_fast/evfray_fast_segment.h"
+#include "render/frame/registry.h"
 #include "render_test_util.h"
 
 namespace tetcast {
@@ -93,6 +94,26 @@ TEST(EvfRayFastModel, MortonOrderKeepsConsecutiveTetsClose) {
   };
   // Neighbours sit closer in memory along the curve than in the generator's order.
   EXPECT_LT(mean_gap(true), 0.5 * mean_gap(false));
+}
+
+// A run on a large mesh reports where its preparation went: the steps in the order they run,
+// each timed once, a second Prepare replacing the first's record rather than adding to it.
+TEST(EvfRayFastModel, PrepareReportsItsStepsInOrder) {
+  const Mesh mesh = MakeSynthMesh("delaunay");
+  auto renderer = MakeRenderer("evfray-fast", RendererOptions{});
+  for (int round = 0; round < 2; ++round) {
+    renderer->Prepare(mesh);
+    std::vector<std::string> names;
+    for (const StepTimes::Step& s : renderer->PrepareSteps().Steps()) {
+      names.push_back(s.name);
+      EXPECT_GE(s.seconds, 0.0) << s.name;
+    }
+    EXPECT_EQ(names, (std::vector<std::string>{"topology", "morton order", "compact tets", "boundary faces"}));
+  }
+  // Renderers that do not time their steps report none.
+  auto plain = MakeRenderer("bunyk", RendererOptions{});
+  plain->Prepare(mesh);
+  EXPECT_TRUE(plain->PrepareSteps().Steps().empty());
 }
 
 TEST(EvfRayFastModel, MortonCodeInterleavesAxes) {

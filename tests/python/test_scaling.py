@@ -145,3 +145,24 @@ def test_a_mesh_the_config_does_not_prepare_is_an_error():
     stage.check(ctx, settings.parse({"algorithms": ["evfray"], "meshes": ["spx", "synth-cube"]}))
     with pytest.raises(DatasetError, match="scaling has spx2, which `datasets` does not list"):
         stage.check(ctx, SETTINGS)
+
+
+def test_paper_numbers_come_from_the_tables_or_say_how_to_make_them(tmp_path):
+    from analysis import paper_numbers
+
+    missing = paper_numbers.scaling_numbers(tmp_path)
+    assert all(isinstance(v, paper_numbers.Missing) and "make scaling" in v.reason for v in missing.values())
+    tets = {"spx": 1000, "spx1": 8000, "spx2": 64000}
+    frames = {(m, "evfray-fast", 64): write(tmp_path, f"{m}.json", metrics(n, 64, 0.01 * (n / 1000) ** 0.5, 100 * n,
+                                                                            20 * n)) for m, n in tets.items()}
+    p = settings.parse({"algorithms": ["evfray-fast"], "meshes": list(tets), "mesh_size": 64})
+    df = table.build_table(p, p.cases(set(tets)), frames, [], tets)
+    fit_df = table.fits(p, df, {"spx1": "spx", "spx2": "spx"})
+    table.write(df, fit_df, str(tmp_path / "scaling"), str(tmp_path / "scaling_fits"))
+    n = paper_numbers.scaling_numbers(tmp_path)
+    assert n["scaling.fast.tets_exponent"] == "0.50"
+    assert n["scaling.fast.steps_spread"] == "8.00"  # steps x64, time x8
+    assert n["scaling.fast.largest_tets"] == "64{,}000" and n["scaling.fast.largest_size"] == "64"
+    assert n["scaling.fast.largest_bytes_per_tet"] == "20.0"
+    # no image sweep in this config: said, not invented
+    assert isinstance(n["scaling.fast.pixels_exponent"], paper_numbers.Missing)

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "commands.h"
+#include "core/progress.h"
 #include "io/mesh_io.h"
 #include "io/plot3d.h"
 #include "mesh/refine.h"
@@ -118,7 +119,13 @@ void AddMeshCommand(CLI::App& app, Action& action) {
     c->add_option("-o,--output", out, "Output mesh (.off or .tcm)")->required();
     c->callback([&action] {
       action = [] {
-        const Mesh m = Refine(LoadMesh(in), levels);
+        const Mesh base = LoadMesh(in);
+        Progress progress;
+        Mesh m;
+        {
+          const ProgressDisplay display("tetcast mesh refine", progress, true);
+          m = Refine(base, levels, &progress);
+        }
         SaveMesh(m, out);
         Report(m, out);
         return 0;

@@ -1,11 +1,13 @@
 // `tetcast render --mesh M --algorithm A [--scene S] --size N --image out.png [--metrics out.json]`
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 
 #include "commands.h"
 #include "core/atomic_file.h"
 #include "core/checksum.h"
 #include "core/error.h"
+#include "core/progress.h"
 #include "io/image_io.h"
 #include "io/mesh_io.h"
 #include "measure/callgrind_region.h"
@@ -68,9 +70,12 @@ int Run(const RenderArgs& a) {
   Stopwatch prep_clock;
   renderer->Prepare(mesh);
   run.times.preprocess = prep_clock.Seconds();
+  run.prepare_steps = &renderer->PrepareSteps();
   run.memory.peak_rss_preprocess = PeakRssBytes();
 
-  const FrameInput frame = MakeFrameInput(scene, mesh, *integrator);
+  FrameInput frame = MakeFrameInput(scene, mesh, *integrator);
+  Progress progress;
+  frame.progress = &progress;
   // Refuse (exit 3) before the frame allocates, rather than be killed for running out of memory.
   const std::size_t memory_limit =
       a.memory_limit.empty() ? DefaultMemoryLimit() : ParseByteSize(a.memory_limit, "--memory-limit");
@@ -83,6 +88,9 @@ int Run(const RenderArgs& a) {
   FrameStats stats;
   renderer->PrepareFrame(frame);
   PapiCounters papi;  // probed here, outside the timed frame
+  // On a terminal, frames longer than a few seconds show how far they are (core/progress.h); its
+  // thread starts and stops outside the timed frame.
+  auto display = std::make_unique<ProgressDisplay>("tetcast render", progress, !a.quiet);
   ResetPeakRss();
   papi.Start();
   Stopwatch frame_clock;
@@ -93,6 +101,7 @@ int Run(const RenderArgs& a) {
   run.times.frame = frame_clock.Seconds();
   const double frame_cpu = frame_cpu_clock.Seconds();
   papi.Stop();
+  display.reset();
   run.papi = papi.ToJson();
   run.memory.peak_rss_frame = PeakRssBytes();
   run.ledger = &renderer->Memory();

@@ -72,6 +72,12 @@ nlohmann::json MetricsJson(const RunRecord& r) {
     j["image"] = {{"width", r.scene->width}, {"height", r.scene->height}};
   }
   j["time_s"] = {{"load", r.times.load}, {"preprocess", r.times.preprocess}, {"frame", r.times.frame}};
+  if (r.prepare_steps && !r.prepare_steps->Steps().empty()) {
+    nlohmann::json steps = nlohmann::json::array();
+    for (const StepTimes::Step& s : r.prepare_steps->Steps())
+      steps.push_back({{"name", s.name}, {"seconds", s.seconds}, {"rss_bytes", s.rss_bytes}});
+    j["prepare_steps"] = steps;
+  }
   if (r.ledger) {
     j["bytes"] = MemoryJson(*r.ledger);
     j["bytes_total"] = r.ledger->TotalPeak();

@@ -6,6 +6,7 @@
 
 #include "measure/frame_stats.h"
 #include "measure/memory_ledger.h"
+#include "measure/step_times.h"
 #include "mesh/mesh.h"
 #include "scene/scene.h"
 
@@ -31,6 +32,7 @@ struct RunRecord {
   RunMemory memory;
   const MemoryLedger* ledger = nullptr;
   const FrameStats* stats = nullptr;
+  const StepTimes* prepare_steps = nullptr;  // the renderer's, when it times the steps of Prepare
   std::size_t integrator_bytes = 0;
   nlohmann::json papi;  // PapiCounters::ToJson() of the frame (counts the calling thread)
 };

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/progress.h"
 #include "mesh/validate.h"
 
 namespace tetcast {
@@ -15,7 +16,7 @@ uint64_t EdgeKey(uint32_t a, uint32_t b) {
   return a < b ? (uint64_t{a} << 32) | b : (uint64_t{b} << 32) | a;
 }
 
-Mesh RefineOnce(const Mesh& in) {
+Mesh RefineOnce(const Mesh& in, Progress* progress) {
   std::vector<uint64_t> edges;
   edges.reserve(in.tets.size() * 6);
   for (const Tet& t : in.tets)
@@ -43,7 +44,10 @@ Mesh RefineOnce(const Mesh& in) {
   };
 
   out.tets.reserve(in.tets.size() * 8);
-  for (const Tet& t : in.tets) {
+  constexpr std::size_t kProgressBatch = 4096;  // tets between two counts of the progress
+  for (std::size_t k = 0; k < in.tets.size(); ++k) {
+    const Tet& t = in.tets[k];
+    if (progress && k % kProgressBatch == kProgressBatch - 1) progress->Add(kProgressBatch);
     const uint32_t m01 = mid(t[0], t[1]), m02 = mid(t[0], t[2]), m03 = mid(t[0], t[3]);
     const uint32_t m12 = mid(t[1], t[2]), m13 = mid(t[1], t[3]), m23 = mid(t[2], t[3]);
     out.tets.push_back({t[0], m01, m02, m03});
@@ -65,20 +69,26 @@ Mesh RefineOnce(const Mesh& in) {
     const auto& ch = choices[best];
     for (int i = 0; i < 4; ++i) out.tets.push_back({ch[0], ch[1], ch[2 + i], ch[2 + (i + 1) % 4]});
   }
+  if (progress) progress->Add(in.tets.size() % kProgressBatch);
   ValidateAndOrient(out);
   return out;
 }
 
 }  // namespace
 
-Mesh Refine(const Mesh& mesh, int levels) {
+Mesh Refine(const Mesh& mesh, int levels, Progress* progress) {
   // 1:8 subdivision is defined here for tetrahedra only; refining a hex would need face and cell
   // centres, which the thesis's meshes never did.
   if (!mesh.hexes.empty())
     throw InputError(mesh.source, "", "has " + std::to_string(mesh.hexes.size()) +
                                           " hexahedra; 'refine' works on tetrahedral meshes only");
+  if (progress) {
+    uint64_t total = 0, level_tets = mesh.tets.size();
+    for (int i = 0; i < levels; ++i, level_tets *= 8) total += level_tets;
+    progress->Start(total, "tets refined");
+  }
   Mesh m = mesh;
-  for (int i = 0; i < levels; ++i) m = RefineOnce(m);
+  for (int i = 0; i < levels; ++i) m = RefineOnce(m, progress);
   return m;
 }
 

@@ -10,7 +10,10 @@
 
 namespace tetcast {
 
-// Throws InputError for a mesh with hexahedra.
-Mesh Refine(const Mesh& mesh, int levels = 1);
+class Progress;
+
+// Throws InputError for a mesh with hexahedra. `progress`, if given, counts the tets refined over
+// all levels.
+Mesh Refine(const Mesh& mesh, int levels = 1, Progress* progress = nullptr);
 
 }  // namespace tetcast

@@ -89,7 +89,8 @@ class EvfRayFastRenderer final : public Renderer {
     if (!mesh.hexes.empty())
       throw RefusedError("evfray-fast renders tetrahedral meshes only (" + mesh.source + " has hexahedra)");
     mesh_ = &mesh;
-    model_.Build(mesh, variant_.morton);
+    prepare_steps_.Clear();
+    model_.Build(mesh, variant_.morton, prepare_steps_);
     verts_.assign(mesh.NumVertices(), {});
     ledger_.Set("vert_list", verts_.size() * sizeof(ScreenVertex<Real>));
     ledger_.Set("vertex_order", model_.old_vertex.size() * sizeof(uint32_t));

@@ -41,9 +41,10 @@ uint64_t MortonCode(const Vec3& p, const Vec3& lo, const Vec3& extent) {
          Spread3(Quantize(p.z, lo.z, extent.z)) << 2;
 }
 
-void CompactModel::Build(const Mesh& mesh, bool morton) {
+void CompactModel::Build(const Mesh& mesh, bool morton, StepTimes& steps) {
   // EVF-Ray's model gives the neighbours, the boundary faces, the duplicated-tet check and the
   // orientation of zero-volume tets (which the visibility test needs); it is dropped afterwards.
+  steps.Begin("topology");
   evf::Model<float> base;
   base.Build(mesh, false);
   zero_volume_reoriented = base.zero_volume_reoriented;
@@ -54,6 +55,7 @@ void CompactModel::Build(const Mesh& mesh, bool morton) {
   std::iota(old_vertex.begin(), old_vertex.end(), 0u);
   std::iota(old_tet.begin(), old_tet.end(), 0u);
   if (morton) {
+    steps.Begin("morton order");
     const Bounds box = mesh.ComputeBounds();
     const Vec3 extent = box.Extent();
     std::vector<uint64_t> codes(nv);
@@ -67,6 +69,7 @@ void CompactModel::Build(const Mesh& mesh, bool morton) {
     }
     old_tet = SortedOrder(codes);
   }
+  steps.Begin("compact tets");
   std::vector<uint32_t> new_vertex(nv), new_tet(nt);
   for (uint32_t i = 0; i < nv; ++i) new_vertex[old_vertex[i]] = i;
   for (uint32_t i = 0; i < nt; ++i) new_tet[old_tet[i]] = i;
@@ -83,6 +86,7 @@ void CompactModel::Build(const Mesh& mesh, bool morton) {
       c.nb[RankAmong(v[i], v[0], v[1], v[2], v[3])] = o == old_tet[t] ? kBoundary : new_tet[o];
     }
   }
+  steps.Begin("boundary faces");
   boundary.clear();
   boundary.reserve(base.external_faces.size());
   for (uint32_t f : base.external_faces) {
@@ -94,6 +98,7 @@ void CompactModel::Build(const Mesh& mesh, bool morton) {
   std::sort(boundary.begin(), boundary.end(), [](const BoundaryFace& a, const BoundaryFace& b) {
     return a.tet != b.tet ? a.tet < b.tet : std::lexicographical_compare(a.v, a.v + 3, b.v, b.v + 3);
   });
+  steps.End();
 }
 
 }  // namespace tetcast::evffast

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "measure/step_times.h"
 #include "mesh/mesh.h"
 
 namespace tetcast::evffast {
@@ -49,7 +50,12 @@ struct CompactModel {
 
   // Builds from a tets-only mesh. `morton`: renumber along the curve (else keep the mesh's order,
   // to measure what the order buys). Throws InputError for a tet sharing two faces with another.
-  void Build(const Mesh& mesh, bool morton);
+  // Each step's time goes to `steps` (topology, morton order, compact tets, boundary faces).
+  void Build(const Mesh& mesh, bool morton, StepTimes& steps);
+  void Build(const Mesh& mesh, bool morton) {
+    StepTimes untimed;
+    Build(mesh, morton, untimed);
+  }
 
   std::size_t Bytes() const {
     return old_vertex.size() * sizeof(uint32_t) + tets.size() * sizeof(CompactTet) +

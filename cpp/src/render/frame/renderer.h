@@ -10,9 +10,11 @@
 #include <memory>
 #include <string>
 
+#include "core/progress.h"
 #include "integrate/integrator.h"
 #include "measure/frame_stats.h"
 #include "measure/memory_ledger.h"
+#include "measure/step_times.h"
 #include "mesh/mesh.h"
 #include "render/frame/image.h"
 #include "scene/camera.h"
@@ -28,6 +30,9 @@ struct FrameInput {
   double scalar_scale = 1;
   double length_scale = 1;   // length units per world unit (segment length = |dz| * length_scale)
   long max_steps_per_ray = 0;
+  // Where the renderer counts its units of work done (visible faces, rows), for the progress line
+  // of long frames; may be null. Counted per unit of many rays, never per ray.
+  Progress* progress = nullptr;
 };
 
 // Builds the frame input for a scene and mesh (view, scalar normalisation, length unit, step
@@ -68,9 +73,12 @@ class Renderer {
   virtual void Render(const FrameInput& frame, Image& image, FrameStats& stats) = 0;
   // Bytes by data structure: view-independent ones after Prepare, per-frame peaks after Render.
   const MemoryLedger& Memory() const { return ledger_; }
+  // The named steps of the last Prepare, for renderers that time them (empty otherwise).
+  const StepTimes& PrepareSteps() const { return prepare_steps_; }
 
  protected:
   MemoryLedger ledger_;
+  StepTimes prepare_steps_;
 };
 
 }  // namespace tetcast
