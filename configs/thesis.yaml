@@ -10,7 +10,7 @@ data_dir: ../shared/datasets
 results_dir: results
 tetcast: build/bin/tetcast
 strict: false                    # delta's files are absent here: its rows are marked gaps
-datasets: [blunt, post, spx, spx2, comb, delta]
+datasets: [blunt, post, spx, spx2, comb, delta, spx1, spx3, spx4, blunt1, blunt2]  # the last five: scaling only
 synthetic: [cube, slab, box, cavity, cshape, torus, aligned, delaunay, onetet]
 algorithms: [vfray, evfray, evfray-teste, meray, emeray, bunyk, zsweep, reference]
 render:
@@ -58,3 +58,19 @@ peers:
     datasets: {zsweep: [blunt]}
     sizes: {zsweep: [512]}
     threads: {zsweep: [1]}
+# Past the thesis's sizes (rules/scaling.smk, as configs/scaling.yaml): frame time and memory against
+# the mesh (SPX and Blunt Fin refined by 1:8 subdivision, up to 53 million tets) and the image.
+scaling:
+  algorithms: [evfray-fast, evfray, vfray, meray, emeray, bunyk, zsweep]
+  meshes: [spx, spx1, spx2, spx3, spx4, blunt, blunt1, blunt2]
+  mesh_size: 1024
+  image_meshes: [spx2, blunt]
+  sizes: [256, 512, 1024, 2048, 4096, 8192, 16384]
+  memory_limit: 16G
+  max_size: {bunyk: 4096, zsweep: 4096, meray: 8192, emeray: 8192}
+  # the 53-million-tet mesh at 4096 x 4096 (evfray-fast took 105 s of CPU for this frame, 158 s to prepare)
+  extra:
+    - {mesh: spx4, size: 4096, algorithms: [evfray-fast, evfray, vfray]}
+  callgrind:
+    meshes: [spx1, spx3]
+    size: 512

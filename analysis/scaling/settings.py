@@ -27,6 +27,8 @@ class ScalingSettings:
     # Per renderer, the largest image side run (its frames above it would take hours).
     max_size: Mapping[str, int] = field(default_factory=dict)
     callgrind: CallgrindSettings = field(default_factory=CallgrindSettings)
+    # Single frames beyond the sweeps: (mesh, size, renderers), e.g. the largest mesh at 4096.
+    extra: tuple[tuple[str, int, tuple[str, ...]], ...] = ()
 
     @property
     def enabled(self) -> bool:
@@ -34,7 +36,7 @@ class ScalingSettings:
 
     def all_meshes(self) -> tuple[str, ...]:
         seen: dict[str, None] = {}
-        for m in (*self.meshes, *self.image_meshes, *self.callgrind.meshes):
+        for m in (*self.meshes, *self.image_meshes, *self.callgrind.meshes, *(e[0] for e in self.extra)):
             seen.setdefault(m, None)
         return tuple(seen)
 
@@ -47,6 +49,9 @@ class ScalingSettings:
             for m in self.image_meshes:
                 for z in self.sizes:
                     out.setdefault((m, a, z), None)
+        for m, z, algorithms in self.extra:
+            for a in algorithms:
+                out.setdefault((m, a, z), None)
         return [c for c in out if _makeable(c[0], available)]
 
     def callgrind_cases(self, available: set[str]) -> list[tuple[str, str, int]]:
@@ -78,6 +83,8 @@ def parse(section: Mapping[str, Any] | None) -> ScalingSettings:
         scene=str(s.get("scene", "peer-vfray")),
         memory_limit=str(s.get("memory_limit", "16G")),
         max_size={str(k): int(v) for k, v in (s.get("max_size") or {}).items()},
+        extra=tuple((str(e["mesh"]), int(e["size"]), tuple(e.get("algorithms") or s.get("algorithms", ())))
+                    for e in (s.get("extra") or ())),
         callgrind=CallgrindSettings(
             meshes=tuple(c.get("meshes", ())),
             size=int(c.get("size", 256)),

@@ -436,6 +436,22 @@ properties:
         type: object
         additionalProperties: {type: integer, minimum: 1}
         default: {}
+      extra:
+        description: single frames beyond the two sweeps, e.g. the largest mesh at a large image
+        type: array
+        default: []
+        items:
+          type: object
+          additionalProperties: false
+          required: [mesh, size]
+          properties:
+            mesh: {type: string, pattern: "^[a-z][a-z0-9-]*$"}
+            size: {type: integer, minimum: 1, maximum: 65536}
+            algorithms:
+              description: renderers of this frame (absent - the stage's algorithms)
+              type: array
+              uniqueItems: true
+              items: {$ref: "#/$defs/algorithm"}
       callgrind:
         description: Callgrind with cache simulation (host geometry) on these meshes at one size, single thread
         type: object

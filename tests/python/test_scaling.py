@@ -166,3 +166,11 @@ def test_paper_numbers_come_from_the_tables_or_say_how_to_make_them(tmp_path):
     assert n["scaling.fast.largest_bytes_per_tet"] == "20.0"
     # no image sweep in this config: said, not invented
     assert isinstance(n["scaling.fast.pixels_exponent"], paper_numbers.Missing)
+
+
+def test_extra_frames_join_the_cases_and_their_meshes():
+    p = settings.parse({"algorithms": ["evfray-fast", "evfray"], "meshes": ["spx"], "mesh_size": 64,
+                        "extra": [{"mesh": "spx4", "size": 4096, "algorithms": ["evfray-fast"]},
+                                  {"mesh": "spx", "size": 64}]})
+    assert p.cases({"spx", "spx4"}) == [("spx", "evfray-fast", 64), ("spx", "evfray", 64), ("spx4", "evfray-fast", 4096)]
+    assert "spx4" in p.all_meshes()
