@@ -99,10 +99,16 @@ def test_malformed_registry_is_rejected(tiny: dict[str, Path]) -> None:
 # --- the real registry -----------------------------------------------------------------------------
 
 
-def test_project_registry_lists_the_six_datasets(repo: Path) -> None:
+def test_project_registry_lists_the_six_datasets_and_the_scaling_refinements(repo: Path) -> None:
     r = reg.load_registry(repo / "configs" / "datasets.yaml")
-    assert r.names() == ["blunt", "post", "spx", "spx2", "comb", "delta"]
+    assert r.names() == ["blunt", "post", "spx", "spx2", "comb", "delta", "spx1", "spx3", "spx4", "blunt1", "blunt2"]
     assert r["spx2"].build == {"method": "refine", "from": "spx", "levels": 2}
+    for name, base, levels in (("spx1", "spx", 1), ("spx3", "spx", 3), ("spx4", "spx", 4), ("blunt1", "blunt", 1),
+                               ("blunt2", "blunt", 2)):
+        assert r[name].build == {"method": "refine", "from": base, "levels": levels}
+        assert r[name].thesis_table_7_1 is None and r[name].files == r[base].files
+        # 1:8 per level
+        assert r[name].expected["tets"] == r[base].expected["tets"] * 8**levels
     assert r["spx2"].thesis_table_7_1 == "SPX" and r["spx"].thesis_table_7_1 is None
     assert r["post"].build["scalar"] == "velocity_magnitude"
     assert all(f.sha256 is None for f in r["delta"].files)
@@ -114,7 +120,7 @@ def test_project_registry_lists_the_six_datasets(repo: Path) -> None:
 def test_project_registry_matches_the_shared_datasets(repo: Path) -> None:
     r = reg.load_registry(repo / "configs" / "datasets.yaml")
     plan = reg.plan_datasets(r, r.names(), SHARED_DATA, strict=False)
-    assert plan.available == ["blunt", "post", "spx", "spx2", "comb"]
+    assert plan.available == ["blunt", "post", "spx", "spx2", "comb", "spx1", "spx3", "spx4", "blunt1", "blunt2"]
     assert list(plan.skipped) == ["delta"]
     for name in plan.available:
         reg.verify_dataset(r[name], SHARED_DATA)
