@@ -1,6 +1,7 @@
 """The scaling tables: one row per (mesh, algorithm, size), and the exponents fitted to them.
 
-Frame time grows as a power of the work, ``frame_s ~ c * x**k``, with ``x`` the pixels (at a fixed
+Frame time grows as a power of the work, ``time ~ c * x**k`` (the frame's CPU time on one thread,
+which the load of a shared machine does not stretch; its wall time on more), with ``x`` the pixels (at a fixed
 mesh) or the tets (at a fixed image). ``k`` is the least-squares slope of log time on log ``x``
 over the sweep's points; its spread is the range of the slopes between neighbouring points, which
 says whether one exponent describes the sweep at all (a renderer whose cost changes regime as the
@@ -23,12 +24,12 @@ from analysis.scaling import jobs
 from analysis.scaling.settings import ScalingSettings
 from analysis.stages import render
 
-COLUMNS = ("dataset", "tets", "size", "algorithm", "threads", "frame_s", "steps", "steps_per_s", "bytes_total",
+COLUMNS = ("dataset", "tets", "size", "algorithm", "threads", "frame_s", "frame_cpu_s", "steps", "steps_per_s", "bytes_total",
            "bytes_per_tet", "bytes_per_pixel", "peak_rss_bytes", "ir_per_step", "d1_misses_per_step",
            "ll_misses_per_step", "load_s", "preprocess_s", "memory_estimate_bytes", "status", "missing_reason")
 LATEX_COLUMNS = ("dataset", "tets", "size", "algorithm", "frame_s", "steps_per_s", "bytes_per_tet", "peak_rss_bytes",
                  "status")
-FIT_COLUMNS = ("algorithm", "against", "dataset", "fixed", "points", "x_min", "x_max", "exponent", "spread_min",
+FIT_COLUMNS = ("algorithm", "against", "dataset", "fixed", "time", "points", "x_min", "x_max", "exponent", "spread_min",
                "spread_max", "steps_per_s_max_over_min", "missing_reason")
 MIN_FIT_POINTS = 3
 
@@ -56,7 +57,7 @@ def _frame_row(rec: dict[str, Any]) -> dict[str, Any]:
     peaks = [int(v) for k, v in rss.items() if k != "reset_supported" and isinstance(v, (int, float))]
     bytes_total = int(rec["bytes_total"])
     return {
-        "tets": tets, "frame_s": frame_s, "steps": steps,
+        "tets": tets, "frame_s": frame_s, "frame_cpu_s": times.get("frame_cpu"), "steps": steps,
         "steps_per_s": steps / frame_s if frame_s > 0 else None,
         "bytes_total": bytes_total,
         "bytes_per_tet": bytes_total / tets if tets else None,
@@ -143,20 +144,26 @@ def fits(p: ScalingSettings, df: pd.DataFrame, base_of: Mapping[str, str]) -> pd
     for algo in p.algorithms:
         for mesh in p.image_meshes:
             pts = measured[(measured["algorithm"] == algo) & (measured["dataset"] == mesh) & measured["size"].isin(p.sizes)]
-            out.append(_fit_row(algo, "pixels", mesh, f"mesh {mesh}", pts, pts["size"].astype(float) ** 2))
+            out.append(_fit_row(algo, "pixels", mesh, f"mesh {mesh}", pts, pts["size"].astype(float) ** 2, p.threads))
         for family, members in families.items():
             pts = measured[(measured["algorithm"] == algo) & measured["dataset"].isin(members) & (measured["size"] == p.mesh_size)]
-            out.append(_fit_row(algo, "tets", family, f"{p.mesh_size} pixels a side", pts, pts["tets"].astype(float)))
+            out.append(_fit_row(algo, "tets", family, f"{p.mesh_size} pixels a side", pts, pts["tets"].astype(float),
+                                p.threads))
     return pd.DataFrame(out, columns=list(FIT_COLUMNS))
 
 
-def _fit_row(algo: str, against: str, dataset: str, fixed: str, pts: pd.DataFrame, xs: pd.Series) -> dict[str, Any]:
+def _fit_row(algo: str, against: str, dataset: str, fixed: str, pts: pd.DataFrame, xs: pd.Series,
+             threads: int) -> dict[str, Any]:
     row: dict[str, Any] = {"algorithm": algo, "against": against, "dataset": dataset, "fixed": fixed,
                            "points": len(pts)}
     if len(pts) < MIN_FIT_POINTS:
         row["missing_reason"] = f"{len(pts)} measured points, a fit needs {MIN_FIT_POINTS}"
         return row
-    k, lo, hi = power_fit(list(xs), list(pts["frame_s"].astype(float)))
+    # One thread: the frame's CPU time, which the load of a shared machine does not stretch as it
+    # stretches the wall time (a frame waiting for a core); more threads: the wall time.
+    col = "frame_cpu_s" if threads == 1 and "frame_cpu_s" in pts and pts["frame_cpu_s"].notna().all() else "frame_s"
+    row["time"] = col
+    k, lo, hi = power_fit(list(xs), list(pts[col].astype(float)))
     rates = pts["steps_per_s"].astype(float)
     row.update(x_min=float(xs.min()), x_max=float(xs.max()), exponent=k, spread_min=lo, spread_max=hi,
                steps_per_s_max_over_min=float(rates.max() / rates.min()) if rates.min() > 0 else None)

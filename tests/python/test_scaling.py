@@ -174,3 +174,16 @@ def test_extra_frames_join_the_cases_and_their_meshes():
                                   {"mesh": "spx", "size": 64}]})
     assert p.cases({"spx", "spx4"}) == [("spx", "evfray-fast", 64), ("spx", "evfray", 64), ("spx4", "evfray-fast", 4096)]
     assert "spx4" in p.all_meshes()
+
+
+def test_one_thread_fits_the_cpu_time_that_load_does_not_stretch(tmp_path):
+    tets = {"spx": 1000, "spx1": 8000, "spx2": 64000}
+    frames = {}
+    for i, (m, n) in enumerate(tets.items()):
+        rec = metrics(n, 64, 5.0 * (1 + i % 2), 100 * n, 20 * n)  # wall time disturbed by load
+        rec["time_s"]["frame_cpu"] = 0.001 * n  # CPU time linear in the tets
+        frames[(m, "evfray-fast", 64)] = write(tmp_path, f"{m}.json", rec)
+    p = settings.parse({"algorithms": ["evfray-fast"], "meshes": list(tets), "mesh_size": 64})
+    df = table.build_table(p, p.cases(set(tets)), frames, [], tets)
+    f = table.fits(p, df, {"spx1": "spx", "spx2": "spx"}).iloc[0]
+    assert f["time"] == "frame_cpu_s" and f["exponent"] == pytest.approx(1.0)
