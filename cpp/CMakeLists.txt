@@ -69,6 +69,8 @@ add_custom_target(tetcast_build_info ALL
   COMMENT "Recording git commit")
 
 file(GLOB_RECURSE TETCAST_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# The distributed frame needs MPI: its own library, built only with MPI (below).
+list(FILTER TETCAST_CORE_SOURCES EXCLUDE REGEX "/src/distributed/")
 if(TETCAST_FUZZ AND NOT TETCAST_APPS AND NOT TETCAST_TESTS)
   # The fuzz targets exercise the readers only: a fuzz-only build compiles core/, io/ and mesh/ and
   # not the renderers, which keeps the clang+ASan build in `make test` short.
@@ -94,17 +96,21 @@ target_compile_definitions(tetcast_core PRIVATE
 
 if(TETCAST_APPS)
   file(GLOB TETCAST_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/tetcast/*.cpp)
-  # The CLI's objects, compiled once for tetcast and tetcast-perfinject.
+  set(TETCAST_CLI_MAIN ${CMAKE_CURRENT_SOURCE_DIR}/apps/tetcast/main.cpp)
+  list(REMOVE_ITEM TETCAST_APP_SOURCES ${TETCAST_CLI_MAIN})
+  # The CLI's commands, compiled once for tetcast, tetcast-perfinject and tetcast-mpi (which reuses
+  # render's arguments); each program has its own main.
   add_library(tetcast_cli OBJECT ${TETCAST_APP_SOURCES})
   target_link_libraries(tetcast_cli PUBLIC tetcast_core CLI11::CLI11)
-  add_executable(tetcast)
+  target_include_directories(tetcast_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/apps/tetcast)
+  add_executable(tetcast ${TETCAST_CLI_MAIN})
   target_link_libraries(tetcast PRIVATE tetcast_cli)
   # The perf gate's self-test binary (make build-perfinject, not built by default): the CLI with
   # bunyk's and the reference renderer's sources compiled again with TETCAST_PERF_INJECTION, so that
   # TETCAST_INJECT_SLOWDOWN=N adds work to their inner loops (render/frame/perf_injection.h). Those two
   # objects come before libtetcast_core.a on the link line, so the archive's own copies are never
   # pulled in. Everything else is shared with tetcast: no second build of the whole tree.
-  add_executable(tetcast-perfinject EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/src/render/bunyk/bunyk.cpp
+  add_executable(tetcast-perfinject EXCLUDE_FROM_ALL ${TETCAST_CLI_MAIN} ${CMAKE_CURRENT_SOURCE_DIR}/src/render/bunyk/bunyk.cpp
                                                     ${CMAKE_CURRENT_SOURCE_DIR}/src/render/reference/reference.cpp)
   target_compile_definitions(tetcast-perfinject PRIVATE TETCAST_PERF_INJECTION=1)
   target_link_libraries(tetcast-perfinject PRIVATE tetcast_cli)
@@ -116,6 +122,19 @@ if(TETCAST_APPS)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/mesh_code_stamp.cmake
     BYPRODUCTS ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tetcast.mesh-code
     COMMENT "Hashing the mesh code")
+  # The distributed frame and tetcast-mpi (docs/cluster.md), when MPI is found: optional, so that
+  # a machine without it still builds the rest.
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    file(GLOB TETCAST_DISTRIBUTED_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/distributed/*.cpp)
+    add_library(tetcast_distributed STATIC ${TETCAST_DISTRIBUTED_SOURCES})
+    target_link_libraries(tetcast_distributed PUBLIC tetcast_core MPI::MPI_CXX)
+    add_executable(tetcast-mpi ${CMAKE_CURRENT_SOURCE_DIR}/apps/mpi/main.cpp)
+    target_link_libraries(tetcast-mpi PRIVATE tetcast_cli tetcast_distributed)
+    message(STATUS "MPI found (MPI ${MPI_CXX_VERSION}): building tetcast-mpi")
+  else()
+    message(STATUS "MPI not found: tetcast-mpi is not built (Debian: libopenmpi-dev openmpi-bin)")
+  endif()
   find_package(benchmark REQUIRED)
   add_executable(tetcast-bench ${CMAKE_CURRENT_SOURCE_DIR}/apps/bench/main.cpp)
   target_link_libraries(tetcast-bench PRIVATE tetcast_core CLI11::CLI11 benchmark::benchmark)

@@ -1,10 +1,9 @@
 // `tetcast render --mesh M --algorithm A [--scene S] --size N --image out.png [--metrics out.json]`
 #include <cstdio>
-#include <filesystem>
 
 #include "commands.h"
+#include "render_args.h"
 #include "core/atomic_file.h"
-#include "core/checksum.h"
 #include "core/error.h"
 #include "io/image_io.h"
 #include "io/mesh_io.h"
@@ -20,30 +19,8 @@
 namespace tetcast::cli {
 namespace {
 
-struct RenderArgs {
-  std::string mesh, algorithm, scene, scene_dir, image, npy, metrics, memory_limit;
-  int size = 0, threads = 0;
-  std::vector<std::string> overrides;
-  bool quiet = false;
-};
-
-// The scene to use when none is given: the dataset's own (scene_dir/<mesh name>.yaml) if there is
-// one, else scene_dir/default.yaml.
-std::string DefaultSceneFor(const std::string& mesh, const std::string& dir) {
-  const std::string own = dir + "/" + MeshName(mesh) + ".yaml";
-  if (std::filesystem::exists(own)) return own;
-  return dir + "/default.yaml";
-}
-
 int Run(const RenderArgs& a) {
-  const std::string dir = a.scene_dir.empty() ? DefaultSceneDir() : a.scene_dir;
-  std::vector<std::string> overrides = a.overrides;
-  if (a.size > 0) {
-    overrides.push_back("image.width=" + std::to_string(a.size));
-    overrides.push_back("image.height=" + std::to_string(a.size));
-  }
-  if (a.threads > 0) overrides.push_back("threads=" + std::to_string(a.threads));
-  const Scene scene = LoadScene(a.scene.empty() ? DefaultSceneFor(a.mesh, dir) : a.scene, dir, overrides);
+  const Scene scene = LoadRenderScene(a);
   auto renderer = MakeRenderer(a.algorithm, RendererOptions::FromScene(scene));
 
   RunRecord run;
@@ -54,9 +31,7 @@ int Run(const RenderArgs& a) {
   const Mesh mesh = LoadMesh(a.mesh);
   run.times.load = load_clock.Seconds();
   run.mesh = &mesh;
-  run.mesh_sha256 = a.mesh.rfind("synth:", 0) == 0
-                        ? Sha256Bytes(mesh.tets.data(), mesh.tets.size() * sizeof(Tet))
-                        : Sha256File(a.mesh);
+  run.mesh_sha256 = MeshSha256(a.mesh, mesh);
   run.memory.peak_rss_load = PeakRssBytes();
   if (!a.quiet)
     std::fprintf(stderr, "tetcast render: %s on %s (%zu tets, %zu hexes), scene %s, %dx%d\n", a.algorithm.c_str(),
@@ -120,19 +95,7 @@ int Run(const RenderArgs& a) {
 void AddRenderCommand(CLI::App& app, Action& action) {
   auto* c = app.add_subcommand("render", "Render one frame of a mesh with one algorithm");
   static RenderArgs a;
-  c->add_option("--mesh", a.mesh, "Mesh file (.off, .vtk, .tcm) or synth:NAME")->required();
-  c->add_option("--algorithm", a.algorithm, "Renderer name (see `tetcast algorithms`)")->required();
-  c->add_option("--scene", a.scene, "Scene file or name in the scene directory (default: the dataset's own)");
-  c->add_option("--scene-dir", a.scene_dir, "Scene directory (default: configs/scenes)");
-  c->add_option("--size", a.size, "Image width and height (overrides the scene)")->check(CLI::Range(1, 65536));
-  c->add_option("--threads", a.threads, "Threads (overrides the scene)")->check(CLI::Range(1, 1024));
-  c->add_option("--set", a.overrides, "Scene override KEY=VALUE (repeatable), e.g. precision=double");
-  c->add_option("--image", a.image, "Output PNG");
-  c->add_option("--npy", a.npy, "Output float32 RGBA (.npy) for error metrics");
-  c->add_option("--metrics", a.metrics, "Output metrics JSON");
-  c->add_option("--memory-limit", a.memory_limit,
-                "Refuse (exit 3) a frame whose estimated bytes exceed this, e.g. 4G (default: 8 GiB or half of MemTotal)");
-  c->add_flag("--quiet", a.quiet, "No progress messages");
+  AddRenderOptions(*c, a);
   c->callback([&action] { action = [] { return Run(a); }; });
 
   auto* l = app.add_subcommand("algorithms", "List the renderers");

@@ -252,11 +252,18 @@ void Apply(Scene& s, const YAML::Node& root, const std::string& file, const std:
   }
   if (root["work_split"]) {
     const YAML::Node v = root["work_split"];
-    CheckKeys(v, {"mode", "tile_size"}, file, "work_split");
+    CheckKeys(v, {"mode", "tile_size", "balance"}, file, "work_split");
+    // The object-space division of the distributed frame is named in docs/cluster.md but not built.
+    if (v["mode"] && v["mode"].IsScalar() && v["mode"].Scalar() == "mesh-parts")
+      throw RefusedError(file + ": work_split.mode: 'mesh-parts' (the mesh partitioned between processes) is not "
+                         "implemented yet; use visible-faces or image-tiles");
     if (v["mode"])
       s.work_split = AsEnum<WorkSplit>(
           v["mode"], {{"visible-faces", WorkSplit::kVisibleFaces}, {"image-tiles", WorkSplit::kImageTiles}}, file,
           "work_split.mode");
+    if (v["balance"])
+      s.work_balance = AsEnum<WorkBalance>(v["balance"], {{"static", WorkBalance::kStatic}, {"dynamic", WorkBalance::kDynamic}},
+                                           file, "work_split.balance");
     if (v["tile_size"]) s.tile_size = As<int>(v["tile_size"], file, "work_split.tile_size");
     if (s.tile_size < 1 || s.tile_size > 4096) throw InputError(file, "work_split.tile_size", "must be in [1, 4096]");
   }
@@ -373,6 +380,7 @@ std::string DefaultSceneDir() {
 std::string ToString(Precision p) { return p == Precision::kFloat ? "float" : "double"; }
 
 std::string ToString(WorkSplit w) { return w == WorkSplit::kVisibleFaces ? "visible-faces" : "image-tiles"; }
+std::string ToString(WorkBalance b) { return b == WorkBalance::kStatic ? "static" : "dynamic"; }
 
 std::string ToString(DegenerateStrategy d) {
   switch (d) {

@@ -26,6 +26,12 @@ enum class WorkSplit {
   kVisibleFaces,  // groups of visible faces handed out dynamically; workers may share a pixel
   kImageTiles,    // square tiles handed out dynamically; each visible face rasterized per tile
 };
+// How the processes of a distributed frame (tetcast-mpi, docs/cluster.md) get their work items.
+// Threads always take theirs dynamically.
+enum class WorkBalance {
+  kStatic,   // equal counts, round robin: process r renders items r, r + P, r + 2P, ...
+  kDynamic,  // each process takes the next item from a shared counter when it is done
+};
 
 // How a ray caster treats rays that hit a vertex or an edge (thesis figure 5.2).
 enum class DegenerateStrategy {
@@ -56,6 +62,7 @@ struct Scene {
   int threads = 1;
   WorkSplit work_split = WorkSplit::kVisibleFaces;  // work_split.mode
   int tile_size = 32;                               // work_split.tile_size (pixels per side)
+  WorkBalance work_balance = WorkBalance::kDynamic;  // work_split.balance (tetcast-mpi only)
   int zsweep_bands = 0;  // ZSweep only: horizontal bands of the image; 0: 1 on 1 thread, 4 per thread
   long max_steps_per_ray = 0;        // 0: automatic (a bound derived from the mesh size)
   int face_subset = 0;               // visible_face_subset.count (VF family; 0: all faces)
@@ -79,6 +86,7 @@ std::string DefaultSceneDir();
 
 std::string ToString(Precision p);
 std::string ToString(WorkSplit w);
+std::string ToString(WorkBalance b);
 std::string ToString(DegenerateStrategy d);
 std::string ToString(LengthUnit u);
 

@@ -41,6 +41,7 @@
 #include "render/evfray_fast/evfray_fast_model.h"
 #include "render/evfray_fast/evfray_fast_segment.h"
 #include "render/frame/face_raster.h"
+#include "render/frame/frame_part.h"
 #include "render/frame/frame_memory_model.h"
 #include "render/frame/ray_accumulator.h"
 #include "render/frame/renderer.h"
@@ -99,13 +100,15 @@ class EvfRayFastRenderer final : public Renderer {
 
   void Render(const FrameInput& frame, Image& image, FrameStats& stats) override {
     frame_ = &frame;
-    const int threads = std::max(1, options_.threads);
+    FramePart* const part = options_.part;
+    const int threads = part ? 1 : std::max(1, options_.threads);  // a process's part of a frame is one thread's
     width_ = frame.view.width;
     height_ = frame.view.height;
     Transform(frame);
     SelectVisible();
     workers_.assign(static_cast<std::size_t>(threads), {});
-    out_.Reset(width_, height_, SharingOf(threads, options_.work_split == WorkSplit::kImageTiles));
+    const bool tiles = options_.work_split == WorkSplit::kImageTiles;
+    out_.Reset(width_, height_, SharingOf(threads, tiles), part && !tiles ? part : nullptr);
     // The integrators whose segment depends on its two ends alone (Integrator::Form, as for
     // SegmentChain) get the inline maths; any other goes through the interface.
     const Integrator::EndForm form = variant_.devirtualised ? frame.integrator.Form() : Integrator::EndForm::kNone;
@@ -169,15 +172,29 @@ class EvfRayFastRenderer final : public Renderer {
   void TraceAll(int threads, Image& image, const Policy& policy) {
     const std::size_t n = visible_.size();
     const TileRect whole{0, 0, width_, height_};
+    auto build_tiles = [&] {
+      tiles_.Build(width_, height_, options_.tile_size, n, [&](std::size_t i) {
+        const BoundaryFace& f = model_.boundary[visible_[i]];
+        return ScreenBox(verts_[f.v[0]], verts_[f.v[1]], verts_[f.v[2]]);
+      });
+    };
+    if (FramePart* const part = options_.part) {  // this process's items of a divided frame, on one thread
+      if (options_.work_split == WorkSplit::kImageTiles) {
+        build_tiles();
+        RenderTilesOfPart(*part, tiles_, [&](uint32_t i, const TileRect& rect) {
+          TraceFace(visible_[i], rect, workers_[0], image, policy);
+        });
+      } else {
+        RenderGroupsOfPart(*part, n, [&](std::size_t i) { TraceFace(visible_[i], whole, workers_[0], image, policy); });
+      }
+      return;
+    }
     if (threads == 1) {
       for (std::size_t i = 0; i < n; ++i) TraceFace(visible_[i], whole, workers_[0], image, policy);
       return;
     }
     if (options_.work_split == WorkSplit::kImageTiles) {
-      tiles_.Build(width_, height_, options_.tile_size, n, [&](std::size_t i) {
-        const BoundaryFace& f = model_.boundary[visible_[i]];
-        return ScreenBox(verts_[f.v[0]], verts_[f.v[1]], verts_[f.v[2]]);
-      });
+      build_tiles();
       ForEachTileFace(tiles_, threads, [&](uint32_t i, const TileRect& rect, int worker) {
         TraceFace(visible_[i], rect, workers_[worker], image, policy);
       });

@@ -20,6 +20,8 @@
 
 namespace tetcast {
 
+class FramePart;  // render/frame/frame_part.h
+
 struct FrameInput {
   const Scene& scene;
   View view;
@@ -48,6 +50,9 @@ struct RendererOptions {
   long subset_max_crossings = 200;
   // ZSweep only: horizontal bands the image is swept in; 0: one for one thread, else 4 per thread.
   int zsweep_bands = 0;
+  // VF family only: this process's share of a frame divided between processes (frame_part.h); null
+  // renders the whole frame. Not a scene key: the distributed frame sets it.
+  FramePart* part = nullptr;
   static RendererOptions FromScene(const Scene& s) {
     return {s.precision,  s.degenerate, s.degenerate_epsilon, s.threads,           s.work_split,
             s.tile_size,  s.face_subset, s.subset_max_crossings, s.zsweep_bands};

@@ -11,6 +11,8 @@
 // first run arrives, so their memory follows the mesh's projected footprint, not the image (a mesh
 // covering a corner of a 16384 x 16384 image needs a few tiles, not 1 GiB).
 // Memory: the start depths of the touched tiles plus the side lists, both counted.
+// A frame divided between processes by groups of visible faces gives the compositor a RunSink:
+// every run then goes there (to the process that owns its pixel, whose own compositor takes it).
 #pragma once
 
 #include <algorithm>
@@ -45,6 +47,14 @@ inline RunSharing SharingOf(int threads, bool image_tiles) {
   return threads <= 1 ? RunSharing::kOneThread : image_tiles ? RunSharing::kDisjointPixels : RunSharing::kSharedPixels;
 }
 
+// Where a compositor given one sends its runs instead of compositing them (render/frame/frame_part.h).
+class RunSink {
+ public:
+  virtual ~RunSink() = default;
+  // A run of pixel p starting at depth z0, with its colour as the compositor would have kept it.
+  virtual void AddRun(std::size_t p, float z0, const Pixel& run) = 0;
+};
+
 class RunCompositor {
  public:
   struct Run {
@@ -52,8 +62,10 @@ class RunCompositor {
     float r, g, b, a;
   };
 
-  // `sharing`: see RunSharing; with kSharedPixels, pixels are locked in stripes.
-  void Reset(int width, int height, RunSharing sharing = RunSharing::kOneThread) {
+  // `sharing`: see RunSharing; with kSharedPixels, pixels are locked in stripes. With a `sink`,
+  // runs go there and this compositor keeps none.
+  void Reset(int width, int height, RunSharing sharing = RunSharing::kOneThread, RunSink* sink = nullptr) {
+    sink_ = sink;
     lock_pixels_ = sharing == RunSharing::kSharedPixels;
     concurrent_ = sharing != RunSharing::kOneThread;
     width_ = static_cast<std::size_t>(width);
@@ -71,12 +83,22 @@ class RunCompositor {
   // callers' clarity; the order of disjoint runs needs only their starts).
   void AddRun(Image& image, std::size_t p, double z0, double /*z1*/, const RayAccumulator& run) {
     if (run.a <= 0) return;
+    if (sink_) {
+      sink_->AddRun(p, static_cast<float>(z0), run.ToPixel());
+      return;
+    }
+    AddKeptRun(image, p, static_cast<float>(z0), run.ToPixel());
+  }
+
+  // Adds a run as AddRun keeps it (its start and colour in float): the runs another process's
+  // compositor sent here through its RunSink, which composite exactly as if made here.
+  void AddKeptRun(Image& image, std::size_t p, float z0, const Pixel& q) {
     std::unique_lock<std::mutex> stripe;
     if (lock_pixels_) stripe = std::unique_lock<std::mutex>(stripes_[p % kStripes]);
     float& start = StartDepth(p);
     if (std::isnan(start)) {
-      start = static_cast<float>(z0);
-      image[p] = run.ToPixel();
+      start = z0;
+      image[p] = q;
       return;
     }
     std::lock_guard<std::mutex> lock(spill_mutex_);
@@ -86,8 +108,7 @@ class RunCompositor {
       runs.push_back({start, f.r, f.g, f.b, f.a});
       ++spilled_runs_;
     }
-    const Pixel q = run.ToPixel();
-    runs.push_back({static_cast<float>(z0), q.r, q.g, q.b, q.a});
+    runs.push_back({z0, q.r, q.g, q.b, q.a});
     ++spilled_runs_;
     peak_spilled_runs_ = std::max(peak_spilled_runs_, spilled_runs_);
   }
@@ -147,6 +168,7 @@ class RunCompositor {
     return tile;
   }
 
+  RunSink* sink_ = nullptr;  // where runs go instead, or null
   bool concurrent_ = false;   // several threads: start-depth tiles are created under tile_mutex_
   bool lock_pixels_ = false;  // and several on one pixel: the pixel stripes are locked too
   std::size_t width_ = 0, height_ = 0, tiles_x_ = 0;

@@ -21,16 +21,29 @@ struct TileRect {
   int x0, y0, x1, y1;  // the pixels [x0, x1) x [y0, y1)
 };
 
+// The image cut into square tiles of `size` pixels, numbered row by row (the last column and row
+// cut to the image).
+struct TileGrid {
+  int width = 0, height = 0, size = 1;
+  int Across() const { return (width + size - 1) / size; }
+  int Down() const { return (height + size - 1) / size; }
+  std::size_t NumTiles() const { return static_cast<std::size_t>(Across()) * Down(); }
+  TileRect Rect(std::size_t tile) const {
+    const int x0 = static_cast<int>(tile % Across()) * size, y0 = static_cast<int>(tile / Across()) * size;
+    return {x0, y0, std::min(width, x0 + size), std::min(height, y0 + size)};
+  }
+  std::size_t TileOf(int x, int y) const { return static_cast<std::size_t>(y / size) * Across() + x / size; }
+};
+
 class TileBins {
  public:
   // box_of(i) gives face i's screen bounding box {min x, max x, min y, max y}; pixel centres are
   // the integer coordinates, so the face can cover pixels ceil(min) .. floor(max) only.
   template <typename BoxOf>
   void Build(int width, int height, int tile_size, std::size_t num_faces, BoxOf box_of) {
-    width_ = width, height_ = height, size_ = std::max(1, tile_size);
-    across_ = (width + size_ - 1) / size_;
-    const int down = (height + size_ - 1) / size_;
-    offsets_.assign(static_cast<std::size_t>(across_) * down + 1, 0);
+    grid_ = {width, height, std::max(1, tile_size)};
+    const int size = grid_.size, across = grid_.Across();
+    offsets_.assign(grid_.NumTiles() + 1, 0);
     // Two passes over the faces (count, then fill) instead of a vector per tile.
     for (int pass = 0; pass < 2; ++pass) {
       std::vector<uint32_t> fill;
@@ -44,11 +57,11 @@ class TileBins {
         const double px0 = std::max(0.0, std::ceil(b[0])), px1 = std::min(width - 1.0, std::floor(b[1]));
         const double py0 = std::max(0.0, std::ceil(b[2])), py1 = std::min(height - 1.0, std::floor(b[3]));
         if (!(px0 <= px1 && py0 <= py1)) continue;  // covers no pixel (or a NaN vertex)
-        const int tx0 = static_cast<int>(px0) / size_, tx1 = static_cast<int>(px1) / size_;
-        const int ty0 = static_cast<int>(py0) / size_, ty1 = static_cast<int>(py1) / size_;
+        const int tx0 = static_cast<int>(px0) / size, tx1 = static_cast<int>(px1) / size;
+        const int ty0 = static_cast<int>(py0) / size, ty1 = static_cast<int>(py1) / size;
         for (int ty = ty0; ty <= ty1; ++ty)
           for (int tx = tx0; tx <= tx1; ++tx) {
-            const std::size_t tile = static_cast<std::size_t>(ty) * across_ + tx;
+            const std::size_t tile = static_cast<std::size_t>(ty) * across + tx;
             if (pass == 0)
               ++offsets_[tile + 1];
             else
@@ -59,10 +72,8 @@ class TileBins {
   }
 
   std::size_t NumTiles() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
-  TileRect Rect(std::size_t tile) const {
-    const int x0 = static_cast<int>(tile % across_) * size_, y0 = static_cast<int>(tile / across_) * size_;
-    return {x0, y0, std::min(width_, x0 + size_), std::min(height_, y0 + size_)};
-  }
+  TileRect Rect(std::size_t tile) const { return grid_.Rect(tile); }
+  const TileGrid& Grid() const { return grid_; }
   // The faces overlapping the tile, as indices into the list given to Build.
   std::span<const uint32_t> Faces(std::size_t tile) const {
     return {items_.data() + offsets_[tile], items_.data() + offsets_[tile + 1]};
@@ -70,7 +81,7 @@ class TileBins {
   std::size_t Bytes() const { return (offsets_.size() + items_.size()) * sizeof(uint32_t); }
 
  private:
-  int width_ = 0, height_ = 0, size_ = 1, across_ = 1;
+  TileGrid grid_;
   std::vector<uint32_t> offsets_, items_;
 };
 

@@ -12,6 +12,7 @@
 // 512 slots), and every walk is bounded (theirs can loop around four tets sharing an edge).
 #include <algorithm>
 
+#include "render/frame/frame_part.h"
 #include "render/frame/tets_only.h"
 #include "render/vf/evfray_kernel.h"
 
@@ -39,10 +40,12 @@ class EvfRayRenderer final : public Renderer {
   }
 
   void Render(const FrameInput& frame, Image& image, FrameStats& stats) override {
-    const int threads = std::max(1, options_.threads);
+    FramePart* const part = options_.part;
+    const int threads = part ? 1 : std::max(1, options_.threads);  // a process's part of a frame is one thread's
     kernel_.BeginFrame(frame);
     const WorkSplit split = options_.work_split;
-    out_.Reset(frame.view.width, frame.view.height, SharingOf(threads, split == WorkSplit::kImageTiles));
+    const bool tiles = split == WorkSplit::kImageTiles;
+    out_.Reset(frame.view.width, frame.view.height, SharingOf(threads, tiles), part && !tiles ? part : nullptr);
     kernel_.template TraceAll<false>(
         threads, split, [&](std::size_t, uint32_t) { return frame.max_steps_per_ray; },
         [&](int worker, std::size_t, uint32_t, std::size_t p, const evf::RunResult& r, const RayAccumulator& acc) {

@@ -43,6 +43,7 @@
 #include "mesh/validate.h"
 #include "render/frame/face_params.h"
 #include "render/frame/face_raster.h"
+#include "render/frame/frame_part.h"
 #include "render/frame/ray_accumulator.h"
 #include "render/frame/renderer.h"
 #include "render/frame/run_compositor.h"
@@ -530,15 +531,27 @@ class Kernel {
                   },
                   no_step);
     };
+    auto build_tiles = [&] {
+      tiles_.Build(width_, height_, options_.tile_size, n, [&](std::size_t i) {
+        const auto [a, b, c] = FaceVertices(visible_[i].face);
+        return ScreenBox(*a, *b, *c);
+      });
+    };
+    if (FramePart* const part = options_.part) {  // this process's items of a divided frame, on one thread
+      if (split == WorkSplit::kImageTiles) {
+        build_tiles();
+        RenderTilesOfPart(*part, tiles_, [&](uint32_t i, const TileRect& rect) { vf(i, rect, 0); });
+      } else {
+        RenderGroupsOfPart(*part, n, [&](std::size_t i) { vf(i, image, 0); });
+      }
+      return;
+    }
     if (threads == 1) {
       for (std::size_t i = 0; i < n; ++i) vf(i, image, 0);
       return;
     }
     if (split == WorkSplit::kImageTiles) {
-      tiles_.Build(width_, height_, options_.tile_size, n, [&](std::size_t i) {
-        const auto [a, b, c] = FaceVertices(visible_[i].face);
-        return ScreenBox(*a, *b, *c);
-      });
+      build_tiles();
       ForEachTileFace(tiles_, threads, [&](uint32_t i, const TileRect& rect, int worker) { vf(i, rect, worker); });
       return;
     }
@@ -762,8 +775,9 @@ class Kernel {
 class RunOutput {
  public:
   // The flags are atomic with any sharing: a word holds 8 pixels, which two tiles can split.
-  void Reset(int width, int height, RunSharing sharing) {
-    compositor_.Reset(width, height, sharing);
+  // With a `sink` (a frame divided by groups of visible faces), runs go there (frame_part.h).
+  void Reset(int width, int height, RunSharing sharing, RunSink* sink = nullptr) {
+    compositor_.Reset(width, height, sharing, sink);
     flags_.Reset(static_cast<std::size_t>(width) * height, sharing != RunSharing::kOneThread);
   }
   void Add(Image& image, std::size_t p, const RunResult& r, const RayAccumulator& acc, Counters& n) {

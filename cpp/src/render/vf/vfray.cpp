@@ -69,6 +69,7 @@
 #include "render/frame/by_cell_type.h"
 #include "render/frame/face_params.h"
 #include "render/frame/face_raster.h"
+#include "render/frame/frame_part.h"
 #include "render/frame/ray_accumulator.h"
 #include "render/frame/run_compositor.h"
 #include "render/frame/screen_vertex.h"
@@ -96,7 +97,7 @@ class VfRayRenderer final : public Renderer {
  public:
   VfRayRenderer(const RendererOptions& o, VfRayOptions v) : options_(o), vf_(std::move(v)) {
     strategy_ = o.degenerate == DegenerateStrategy::kDefault ? DegenerateStrategy::kUseSet : o.degenerate;
-    threads_ = std::max(1, o.threads);
+    threads_ = o.part ? 1 : std::max(1, o.threads);  // a process's part of a frame is one thread's
     record_ = static_cast<bool>(vf_.on_pass);
   }
   std::string Name() const override { return "vfray"; }
@@ -156,12 +157,15 @@ class VfRayRenderer final : public Renderer {
     });
 
     const bool tiles = options_.work_split == WorkSplit::kImageTiles;
-    compositor_.Reset(W, H, SharingOf(threads_, tiles));
+    FramePart* const part = options_.part;
+    compositor_.Reset(W, H, SharingOf(threads_, tiles), part && !tiles ? part : nullptr);
     ray_flags_.assign((static_cast<std::size_t>(W) * H + 63) / 64, 0);
     for (Worker& w : workers_) w.BeginFrame();
 
     const std::size_t n = visible_.size();
-    if (!tiles) {
+    if (!tiles && part) {
+      RenderGroupsOfPart(*part, n, [&](std::size_t i) { Pass(workers_[0], ctx, visible_[i].key, 0, 0, W, H); });
+    } else if (!tiles) {
       // Groups small enough to balance the load, large enough that hand-out costs nothing.
       const std::size_t group = threads_ == 1 ? std::max<std::size_t>(n, 1)
                                               : std::clamp<std::size_t>(n / (64 * threads_), 1, 256);
@@ -175,9 +179,11 @@ class VfRayRenderer final : public Renderer {
         const auto o = LocalFaceVertices(mesh_->tets[visible_[i].key >> 2], visible_[i].key & 3);
         return ScreenBox(sv_[o[0]], sv_[o[1]], sv_[o[2]]);
       });
-      ForEachTileFace(tiles_, threads_, [&](uint32_t i, const TileRect& r, int worker) {
+      auto tile_face = [&](uint32_t i, const TileRect& r, int worker) {
         Pass(workers_[worker], ctx, visible_[i].key, r.x0, r.y0, r.x1, r.y1);
-      });
+      };
+      if (part) RenderTilesOfPart(*part, tiles_, [&](uint32_t i, const TileRect& r) { tile_face(i, r, 0); });
+      else ForEachTileFace(tiles_, threads_, tile_face);
     }
     compositor_.Resolve(image, frame.scene.termination_opacity);
 

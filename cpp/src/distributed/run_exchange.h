@@ -1,0 +1,37 @@
+// A frame divided by groups of visible faces: every run goes to the process that owns its pixel
+// (pixel_owners.h), which composites the runs of its pixels with the family's run compositor.
+//
+// The owner adds a pixel's runs in increasing item order, and an item's runs in the order they
+// were made. That is the order one process makes them in (its items in increasing order, each one
+// rendered as here), so the compositor sees the same sequence and the pixels are bit-identical to
+// the one-process frame's. It holds because every process takes its items in increasing order
+// (work_queue.h) and an item is rendered by one process only.
+#pragma once
+
+#include <mpi.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "distributed/process_part.h"
+#include "render/frame/image.h"
+
+namespace tetcast::distributed {
+
+struct RunExchange {
+  uint64_t bytes_sent = 0;     // to the other processes
+  uint64_t runs_sent = 0;      // to the other processes
+  uint64_t runs_received = 0;  // from every process, this one included
+  uint64_t spilled_pixels = 0;  // owned pixels with several runs (the compositor's count)
+  std::size_t compositor_bytes = 0;
+};
+
+// Collective. Sends runs_by_owner[r] to process r and composites what arrives into `image`
+// (sized to the frame, holding no runs yet); frees the runs sent.
+RunExchange ExchangeAndCompositeRuns(MPI_Comm comm, std::vector<std::vector<SentRun>>& runs_by_owner,
+                                     double termination_opacity, Image& image);
+
+// Bytes counts in one MPI call are ints: the chunks sent at once must stay below 2 GiB.
+int CheckedCount(uint64_t bytes, const char* what);
+
+}  // namespace tetcast::distributed
