@@ -5,7 +5,8 @@ processes, oversubscribed on this machine's cores; its metrics account for every
 failing process ends the frame on all of them with no image.
 
 Skipped where tetcast-mpi or mpirun is missing (a machine without Open MPI), unless
-TETCAST_REQUIRE_MPI=1 or CI is set, which make that a failure."""
+TETCAST_REQUIRE_MPI=1, TETCAST_REQUIRE_DATA=1 (as .ci/run sets) or CI is set, which make that a
+failure: CI installs Open MPI (scripts/debian-packages.txt)."""
 
 from __future__ import annotations
 
@@ -21,7 +22,8 @@ BIN = Path(os.environ.get("TETCAST_BIN_DIR", Path(__file__).resolve().parents[2]
 TETCAST = BIN / "tetcast"
 TETCAST_MPI = BIN / "tetcast-mpi"
 MPIRUN = shutil.which("mpirun")
-REQUIRED = os.environ.get("TETCAST_REQUIRE_MPI") == "1" or bool(os.environ.get("CI"))
+REQUIRED = ("1" in (os.environ.get("TETCAST_REQUIRE_MPI"), os.environ.get("TETCAST_REQUIRE_DATA"))
+            or bool(os.environ.get("CI")))
 
 if not (TETCAST_MPI.exists() and TETCAST.exists() and MPIRUN):
     missing = [str(p) for p in (TETCAST, TETCAST_MPI) if not p.exists()] + ([] if MPIRUN else ["mpirun"])
@@ -44,8 +46,7 @@ def mpirun(np: int, *args: str, env: dict[str, str] | None = None, timeout: floa
     # As root Open MPI wants --allow-run-as-root; more processes than cores want --oversubscribe.
     # Shared memory is the only transport needed on one node, and starts faster than probing the rest.
     cmd = [MPIRUN, "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "--mca", "btl", "self,vader",
-           "--mca", "pml", "ob1", "-np", str(np),
-           str(TETCAST_MPI), "render", *args]
+           "--mca", "pml", "ob1", "-np", str(np), str(TETCAST_MPI), "render", *args]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout,
                           env={**os.environ, **(env or {})})
 

@@ -1,11 +1,12 @@
 // A frame divided by groups of visible faces: every run goes to the process that owns its pixel
 // (pixel_owners.h), which composites the runs of its pixels with the family's run compositor.
 //
-// The owner adds a pixel's runs in increasing item order, and an item's runs in the order they
-// were made. That is the order one process makes them in (its items in increasing order, each one
-// rendered as here), so the compositor sees the same sequence and the pixels are bit-identical to
-// the one-process frame's. It holds because every process takes its items in increasing order
-// (work_queue.h) and an item is rendered by one process only.
+// The compositor orders a pixel's runs by their start depths, so the order they arrive in matters
+// only where two runs start at the same depth (its sort is not stable). The owner still adds them
+// in the one-process order, increasing item and within an item as made, so that even such ties
+// resolve as in one process and the pixels are bit-identical to the one-process frame's. That
+// order holds because every process takes its items in increasing order (work_queue.h) and an item
+// is rendered by one process only.
 #pragma once
 
 #include <mpi.h>
