@@ -144,6 +144,13 @@ performance: build bootstrap-peers
 	$(call say,performance: configs/performance.yaml into results/tables/performance.csv/.md/.tex)
 	$(SNAKEMAKE) --configfile configs/performance.yaml --cores $(JOBS) results/tables/performance.csv results/tables/performance_summary.csv
 
+# The cluster version (docs/cluster.md): the VF family's frame divided between MPI processes by
+# tetcast-mpi, every division and balance on 1, 2 and 4 processes (configs/cluster.yaml).
+.PHONY: cluster
+cluster: build
+	$(call say,cluster: configs/cluster.yaml into results/tables/cluster.csv/.md/.tex)
+	$(SNAKEMAKE) --configfile configs/cluster.yaml --cores $(JOBS) results/tables/cluster.csv
+
 # The peers beside tetcast in the same run (the "peers" stage of PEERS_CONFIG): the authors' EVF-Ray
 # code, from a checkout or mirror given as PEERS_AUTHORS_SOURCE=PATH (never part of this repository),
 # and VTK's mappers (the vtk wheel of requirements-peers.txt, with the off-screen OpenGL packages of

@@ -39,6 +39,7 @@ include: "rules/accuracy.smk"
 include: "rules/stability.smk"
 include: "rules/peers.smk"
 include: "rules/performance.smk"
+include: "rules/cluster.smk"
 include: "rules/paper.smk"
 
 

@@ -58,3 +58,11 @@ peers:
     datasets: {zsweep: [blunt]}
     sizes: {zsweep: [512]}
     threads: {zsweep: [1]}
+# The cluster version the thesis proposes (section 9.1; docs/cluster.md): the VF family's frame
+# divided between MPI processes by groups of visible faces or image tiles, static or dynamic, on
+# 1, 2 and 4 processes (configs/cluster.yaml says what it costs).
+cluster:
+  datasets: [blunt, post, spx2]
+  sizes: [512, 1024, 2048]
+  algorithms: [vfray, evfray, evfray-fast]
+  processes: [1, 2, 4]

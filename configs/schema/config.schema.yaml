@@ -391,6 +391,67 @@ properties:
       scene: {type: string, minLength: 1, default: peer-vfray}
       binary: {type: string, minLength: 1, default: build/bin/tetcast-bench, description: "relative to the repository"}
       callgrind_size: {type: integer, minimum: 1, maximum: 65536, default: 256}
+  cluster:
+    description: >
+      stage "cluster" (analysis/cluster.py, `make cluster`): the VF family's frame divided between MPI
+      processes by tetcast-mpi (docs/cluster.md), every division and balance on each process count:
+      frame time, speedup, efficiency, load imbalance, bytes sent, memory per process, into tables/cluster.{csv,md,tex}
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      datasets:
+        description: datasets to measure; empty leaves the stage out
+        type: array
+        uniqueItems: true
+        items: {type: string, pattern: "^[a-z][a-z0-9-]*$"}
+        default: []
+      sizes:
+        type: array
+        uniqueItems: true
+        items: {type: integer, minimum: 1, maximum: 65536}
+        default: []
+      algorithms:
+        type: array
+        uniqueItems: true
+        items: {enum: [vfray, evfray, evfray-fast]}
+        default: []
+      processes:
+        description: process counts (mpirun -np); 1 is the speedup's yardstick
+        type: array
+        uniqueItems: true
+        items: {type: integer, minimum: 1, maximum: 1024}
+        default: [1, 2, 4]
+      modes:
+        type: array
+        uniqueItems: true
+        items: {enum: [visible-faces, image-tiles]}
+        default: [visible-faces, image-tiles]
+      balances:
+        type: array
+        uniqueItems: true
+        items: {enum: [static, dynamic]}
+        default: [static, dynamic]
+      repetitions:
+        description: rounds of every frame in a job; the table keeps the median
+        type: integer
+        minimum: 1
+        default: 3
+      tile_size:
+        description: work_split.tile_size of the frames (image tiles, and the tiles of pixels each process owns)
+        type: integer
+        minimum: 1
+        maximum: 4096
+        default: 32
+      binary:
+        description: tetcast-mpi, relative to the repository
+        type: string
+        default: build/bin/tetcast-mpi
+      mpirun_args:
+        description: mpirun's options before -np (as root, and with more processes than cores)
+        type: array
+        items: {type: string}
+        default: [--allow-run-as-root, --oversubscribe, --bind-to, none]
   peers:
     description: >
       stage "peers" (analysis/peers/, `make peers`): the authors' EVF-Ray code and VTK's mappers timed beside
