@@ -42,6 +42,12 @@ HEADERS = {
     "ir_vs_authors": "authors' instructions/step ratio", "speedup": "speedup",
     "ratio_min": "ratio (min)", "ratio_median": "ratio (median)", "ratio_max": "ratio (max)",
     "ratio_basis": "ratio of", "speed_ratio": "speed ratio",
+    # the frame divided between processes (analysis/cluster.py)
+    "processes": "processes", "cores": "cores", "cores_shared": "processes share cores", "mode": "division",
+    "balance": "balance", "efficiency": "efficiency", "load_imbalance": "load imbalance (max/mean busy)",
+    "idle_s": "idle time (s)", "bytes_sent": "bytes sent", "items": "work items",
+    "peak_rss_bytes_per_process": "peak RSS per process (bytes)",
+    "frame_bytes_per_process": "renderer bytes per process",
     # image error
     "rmse": "RMSE", "rmse_255": "RMSE (1/255)", "max_error_255": "max error (1/255)", "psnr_db": "PSNR (dB)",
     "share_over_1_255": "share over 1/255", "share_within_2": "share within 2/255", "pixels_lost": "pixels lost",
