@@ -110,6 +110,13 @@ set-resources:
   performance_ir_authors:
     runtime: 720
     mem_mb: 16000
+  # the cluster table (rules/cluster.smk): a timing job whose mpirun starts its processes inside the
+  # job's node (srun-launched multi-node frames are not built yet: docs/cluster.md); 24 frames a
+  # round, three rounds, and a process per rank holding the whole mesh
+  cluster_frames:
+    runtime: 240
+    mem_mb: 12000
+    slurm_extra: "'--exclusive'"
   # the peers (rules/peers.smk): each timing job runs every peer and renderer round after round,
   # a timing job; the builds compile small programs; the reference frames take every core
   peers_time:
