@@ -12,7 +12,10 @@
 #   5. the two results directories hold the same results (analysis/results_equal.py says what
 #      "same" means: the same files; meshes, images and arrays byte for byte; JSON and tables as data
 #      without times, dates, commits and paths; Callgrind's counts within 5% or 256, since its
-#      simulated caches see addresses that move with a job's environment; figures present).
+#      simulated caches see addresses that move with a job's environment; figures present);
+#   6. where build/bin/tetcast-mpi was built: one distributed frame as a SLURM job of 2 tasks, its
+#      MPI processes started by SLURM (srun --mpi=pmix), against the same frame from a local mpirun:
+#      the same image byte for byte, and metrics that name 2 processes (docs/cluster.md).
 #
 # Both runs use the CI config cut down to one of its synthetic meshes, its smallest image sizes, the
 # first of its face subsets and cache geometries, and the algorithms TEST_SLURM_ALGORITHMS (default
@@ -100,7 +103,7 @@ PY
 # Dates in PDF metadata and the like come from here, in both runs.
 export SOURCE_DATE_EPOCH=${SOURCE_DATE_EPOCH:-$(git log -1 --format=%ct 2>/dev/null || date +%s)}
 
-say "1/5 starting a single-node SLURM cluster in $cluster"
+say "1/6 starting a single-node SLURM cluster in $cluster"
 bash scripts/slurm-local.sh start "$cluster"
 export SLURM_CONF=$cluster/slurm.conf
 
@@ -113,7 +116,7 @@ cluster_args=(--profile profiles/slurm --jobs "$SLURM_LOCAL_CPUS" --latency-wait
   --slurm-keep-successful-logs)
 
 # The reference run and the dry runs at the same time (neither is timed).
-say "2/5 local run of $config, cut down ($run_config), into $scratch/local; meanwhile dry runs"
+say "2/6 local run of $config, cut down ($run_config), into $scratch/local; meanwhile dry runs"
 "$snakemake" --configfile "$run_config" --config results_dir="$scratch/local" --cores "$jobs_cores" \
   >"$scratch/local.log" 2>&1 &
 local_pid=$!
@@ -132,15 +135,31 @@ if ! wait "$local_pid"; then
   die "the local run failed (log: $scratch/local.log)"
 fi
 
-say "3/5 the same run through profiles/slurm (real sbatch jobs) into $scratch/slurm"
+say "3/6 the same run through profiles/slurm (real sbatch jobs) into $scratch/slurm"
 if ! timeout -k 15 "$timeout_s" "$snakemake" "${cluster_args[@]}" --configfile "$run_config" \
   --config results_dir="$scratch/slurm" >"$scratch/slurm.log" 2>&1; then
   tail -40 "$scratch/slurm.log" >&2
   die "the SLURM run failed or took more than $timeout_s s (log: $scratch/slurm.log; daemons: $cluster/log/)"
 fi
 
-say "4/5 SLURM's records of the run"
+say "4/6 SLURM's records of the run"
 "$py" scripts/check_slurm_run.py jobs "$scratch/slurm.log"
 
-say "5/5 comparing the results of the two runs"
+say "5/6 comparing the results of the two runs"
 "$py" -m analysis.results_equal "$scratch/local" "$scratch/slurm"
+
+if [[ -x build/bin/tetcast-mpi ]] && command -v mpirun >/dev/null; then
+  say "6/6 a tetcast-mpi frame as a 2-task SLURM job (srun --mpi=pmix) against a local mpirun"
+  frame=(render --algorithm evfray --mesh synth:cavity --size 72 --quiet --set work_split.tile_size=16)
+  mpirun --allow-run-as-root --oversubscribe -np 2 build/bin/tetcast-mpi "${frame[@]}" --npy "$scratch/mpi-local.npy" \
+    2>"$scratch/mpi-local.log" || { cat "$scratch/mpi-local.log" >&2; die "the local mpirun frame failed"; }
+  timeout -k 5 120 srun --mpi=pmix -n 2 --overcommit build/bin/tetcast-mpi "${frame[@]}" \
+    --npy "$scratch/mpi-slurm.npy" --metrics "$scratch/mpi-slurm.json" 2>"$scratch/mpi-slurm.log" ||
+    { cat "$scratch/mpi-slurm.log" >&2; die "the SLURM job of tetcast-mpi failed"; }
+  cmp -s "$scratch/mpi-local.npy" "$scratch/mpi-slurm.npy" || die "the SLURM job's image differs from mpirun's"
+  "$py" -c 'import json, sys; d = json.load(open(sys.argv[1]))["distributed"]; sys.exit(d["processes"] != 2)' \
+    "$scratch/mpi-slurm.json" || die "the SLURM job's metrics do not name 2 processes"
+  printf '  the 2-task SLURM job and mpirun made the same image\n'
+else
+  say "6/6 skipped: no build/bin/tetcast-mpi or mpirun (Open MPI: libopenmpi-dev openmpi-bin)"
+fi
