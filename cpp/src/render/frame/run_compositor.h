@@ -83,7 +83,10 @@ class RunCompositor {
   // callers' clarity; the order of disjoint runs needs only their starts).
   void AddRun(Image& image, std::size_t p, double z0, double /*z1*/, const RayAccumulator& run) {
     if (run.a <= 0) return;
-    if (sink_) [[unlikely]] return Forward(p, z0, run);
+    if (sink_) {
+      sink_->AddRun(p, static_cast<float>(z0), run.ToPixel());
+      return;
+    }
     AddKeptRun(image, p, static_cast<float>(z0), run.ToPixel());
   }
 
@@ -137,11 +140,6 @@ class RunCompositor {
   }
 
  private:
-  // Out of line: the frames that forward runs are not the ones whose instructions the perf gate counts.
-  [[gnu::noinline]] void Forward(std::size_t p, double z0, const RayAccumulator& run) {
-    sink_->AddRun(p, static_cast<float>(z0), run.ToPixel());
-  }
-
   static constexpr std::size_t kTile = 64;  // pixels per tile side (tiles at the right and bottom edges are cut to the image)
   static constexpr std::size_t kStripes = 1024;
 
