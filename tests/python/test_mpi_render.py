@@ -124,7 +124,8 @@ def test_png_and_metrics_are_written_by_rank_0_only(tmp_path):
 @pytest.mark.parametrize("fault", ["1", "1:kill"])
 def test_a_failing_process_ends_the_frame_with_no_image(tmp_path, fault):
     npy, metrics = tmp_path / "image.npy", tmp_path / "metrics.json"
-    r = mpirun(3, "--algorithm", "vfray", *scene_args("visible-faces", "dynamic"), "--npy", str(npy),
+    # Static balance: rank 1 surely gets an item (with dynamic balance the others may take them all).
+    r = mpirun(3, "--algorithm", "vfray", *scene_args("visible-faces", "static"), "--npy", str(npy),
                "--metrics", str(metrics), env={"TETCAST_MPI_FAIL_RANK": fault})
     assert r.returncode != 0
     assert not npy.exists() and not metrics.exists() and list(tmp_path.iterdir()) == []
