@@ -40,6 +40,7 @@ include: "rules/stability.smk"
 include: "rules/peers.smk"
 include: "rules/performance.smk"
 include: "rules/scaling.smk"
+include: "rules/cluster.smk"
 include: "rules/paper.smk"
 
 

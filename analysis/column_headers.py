@@ -49,6 +49,12 @@ HEADERS = {
     "against": "against", "fixed": "held fixed", "points": "points", "x_min": "from", "x_max": "to",
     "exponent": "exponent", "spread_min": "least local slope", "spread_max": "greatest local slope",
     "steps_per_s_max_over_min": "tet steps/s, greatest over least",
+    # the frame divided between processes (analysis/cluster.py)
+    "processes": "processes", "cores": "cores", "cores_shared": "processes share cores", "mode": "division",
+    "balance": "balance", "efficiency": "efficiency", "load_imbalance": "load imbalance (max/mean busy)",
+    "idle_s": "idle time (s)", "bytes_sent": "bytes sent", "items": "work items",
+    "peak_rss_bytes_per_process": "peak RSS per process (bytes)",
+    "frame_bytes_per_process": "renderer bytes per process",
     # image error
     "rmse": "RMSE", "rmse_255": "RMSE (1/255)", "max_error_255": "max error (1/255)", "psnr_db": "PSNR (dB)",
     "share_over_1_255": "share over 1/255", "share_within_2": "share within 2/255", "pixels_lost": "pixels lost",
