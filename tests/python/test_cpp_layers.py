@@ -46,3 +46,10 @@ def test_scene_and_measure_are_below_the_integrators_and_renderers():
     deps = folder_includes()
     for lower in ("scene", "measure"):
         assert not deps[lower] & {"integrate", "render"}, f"{lower}/ includes {sorted(deps[lower])}"
+
+
+def test_io_is_below_the_renderers():
+    # io/ reads meshes and writes images for every layer above it; the image buffer it writes
+    # (core/image.h) is below both, so a reader or writer never needs the renderers.
+    deps = folder_includes()
+    assert "render" not in deps["io"], f"io/ includes {sorted(deps['io'])}"

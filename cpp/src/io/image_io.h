@@ -6,7 +6,7 @@
 #include <array>
 #include <string>
 
-#include "render/frame/image.h"
+#include "core/image.h"
 
 namespace tetcast {
 

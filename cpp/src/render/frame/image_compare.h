@@ -6,7 +6,7 @@
 #include <array>
 #include <cstdint>
 
-#include "render/frame/image.h"
+#include "core/image.h"
 
 namespace tetcast {
 

@@ -1,8 +1,8 @@
 // Front-to-back compositing of one ray, with early termination.
 #pragma once
 
+#include "core/image.h"
 #include "integrate/integrator.h"
-#include "render/frame/image.h"
 
 namespace tetcast {
 

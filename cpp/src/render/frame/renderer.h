@@ -10,11 +10,11 @@
 #include <memory>
 #include <string>
 
+#include "core/image.h"
 #include "integrate/integrator.h"
 #include "measure/frame_stats.h"
 #include "measure/memory_ledger.h"
 #include "mesh/mesh.h"
-#include "render/frame/image.h"
 #include "scene/camera.h"
 #include "scene/scene.h"
 

@@ -24,8 +24,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/image.h"
 #include "render/frame/frame_memory_model.h"
-#include "render/frame/image.h"
 #include "render/frame/ray_accumulator.h"
 
 namespace tetcast {

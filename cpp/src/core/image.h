@@ -1,7 +1,9 @@
 // The frame buffer: premultiplied RGBA accumulated front to back, in float, one per pixel.
-// The background is composited only when the image is written out (io/image_io.h).
+// The background is composited only when the image is written out (io/image_io.h). A plain
+// buffer, in core/ so that the renderers (which fill it) and io/ (which writes it) both stand above it.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <vector>
 
