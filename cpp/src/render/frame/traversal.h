@@ -86,8 +86,11 @@ int NearestPlaneBeyond(int entry_local, Real px, Real py, Real z_in, Real tol, P
 // contains (px, py) (inclusive by eps) and whose depth there is not before z_in (by more than
 // tol). Writes up to 4 candidates (local face, depth) and returns how many; exactly one is the
 // regular case, zero or several mean the ray is on a vertex or an edge.
+// Never inlined, as GCC chose for every walk that calls it: a walk restructured around it (a cell
+// policy, say) can otherwise tip GCC into inlining it, which moved ME-Ray's instruction count by
+// several percent, a change the thesis tables and the instruction gate would read as the method's.
 template <typename Real, typename ParamsOf>
-int InclusionCandidates(const ScreenVertex<Real>* const v[4], int entry_local, Real px, Real py, Real z_in,
+[[gnu::noinline]] int InclusionCandidates(const ScreenVertex<Real>* const v[4], int entry_local, Real px, Real py, Real z_in,
                         const Tolerances<Real>& tol, ParamsOf params_of, int out_face[4], Real out_z[4]) {
   static constexpr int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
   int n = 0;
