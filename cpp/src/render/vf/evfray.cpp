@@ -4,7 +4,8 @@
 // tetList, conTet (the neighbour through each face), the external faces, compFaceTet and
 // computedFaces; no Use-sets. The exit face is found by projecting the entry tet's opposite vertex
 // onto the entry face (2D tests only), and a ray through an edge or vertex is perturbed for that
-// one decision. The kernel (evfray_kernel.h) is shared with the chapter-8 variant `evfray-teste`.
+// one decision. The kernel (evfray_kernel.h) and what is done around it (evfray_frame.h) are shared
+// with the chapter-8 variant `evfray-teste`.
 //
 // What tetcast adds to the published method, so that it is correct on every mesh: a pixel's runs
 // (one per entry into the mesh) are composited in depth order by the run compositor (the
@@ -12,8 +13,7 @@
 // 512 slots), and every walk is bounded (theirs can loop around four tets sharing an edge).
 #include <algorithm>
 
-#include "render/frame/tets_only.h"
-#include "render/vf/evfray_kernel.h"
+#include "render/vf/evfray_frame.h"
 
 namespace tetcast {
 namespace {
@@ -24,19 +24,10 @@ class EvfRayRenderer final : public Renderer {
   explicit EvfRayRenderer(const RendererOptions& o) : options_(o) {}
   std::string Name() const override { return "evfray"; }
 
-  void Prepare(const Mesh& mesh) override {
-    RefuseHexahedra(mesh, "evfray",
-                    "EVF-Ray's exit test (the entry tet's opposite vertex projected onto the entry face) "
-                    "is tetrahedral by design");
-    kernel_.Prepare(mesh, options_);
-    kernel_.ReportMemory(ledger_);
-  }
+  void Prepare(const Mesh& mesh) override { evf::PrepareTetKernel(kernel_, mesh, options_, "evfray", ledger_); }
 
   // With a visible-face subset (the thesis's 32-face study), choose it before the timed frame.
-  void PrepareFrame(const FrameInput& frame) override {
-    if (options_.face_subset > 0)
-      kernel_.SelectSubset(frame, std::max(1, options_.threads), options_.face_subset, options_.subset_max_crossings);
-  }
+  void PrepareFrame(const FrameInput& frame) override { evf::SelectSubsetIfAsked(kernel_, frame, options_); }
 
   void Render(const FrameInput& frame, Image& image, FrameStats& stats) override {
     const int threads = std::max(1, options_.threads);
@@ -48,11 +39,7 @@ class EvfRayRenderer final : public Renderer {
         [&](int worker, std::size_t, uint32_t, std::size_t p, const evf::RunResult& r, const RayAccumulator& acc) {
           out_.Add(image, p, r, acc, kernel_.GetWorker(worker).n);
         });
-    kernel_.CollectStats(stats);
-    if (options_.face_subset > 0) stats.counters["subset_faces"] = kernel_.SubsetSize();
-    out_.Finish(image, frame.scene.termination_opacity, stats, ledger_);
-    kernel_.ReportMemory(ledger_);
-    kernel_.ReportFrameMemory(ledger_);
+    evf::FinishTracedFrame(kernel_, out_, options_, frame, image, stats, ledger_);
   }
 
  private:

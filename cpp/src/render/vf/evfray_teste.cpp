@@ -6,11 +6,10 @@
 // a normal EVF-Ray run of the same frame done in PrepareFrame (untimed) and kept per run (one per
 // pixel on a convex mesh, more for a pixel whose ray re-enters), indexed by visible face: that
 // list is part of Teste's memory (teste_counts). Everything else, from visibility to the run
-// compositor, is EVF-Ray's own code (evfray_kernel.h).
+// compositor, is EVF-Ray's own code (evfray_kernel.h, evfray_frame.h).
 #include <algorithm>
 
-#include "render/frame/tets_only.h"
-#include "render/vf/evfray_kernel.h"
+#include "render/vf/evfray_frame.h"
 
 namespace tetcast {
 namespace {
@@ -21,19 +20,12 @@ class EvfRayTesteRenderer final : public Renderer {
   explicit EvfRayTesteRenderer(const RendererOptions& o) : options_(o) {}
   std::string Name() const override { return "evfray-teste"; }
 
-  void Prepare(const Mesh& mesh) override {
-    RefuseHexahedra(mesh, "evfray-teste",
-                    "EVF-Ray's exit test (the entry tet's opposite vertex projected onto the entry face) "
-                    "is tetrahedral by design");
-    kernel_.Prepare(mesh, options_);
-    kernel_.ReportMemory(ledger_);
-  }
+  void Prepare(const Mesh& mesh) override { evf::PrepareTetKernel(kernel_, mesh, options_, "evfray-teste", ledger_); }
 
   // The calibration: a normal EVF-Ray frame, keeping only each run's crossing count.
   void PrepareFrame(const FrameInput& frame) override {
     const int threads = std::max(1, options_.threads);
-    if (options_.face_subset > 0)
-      kernel_.SelectSubset(frame, threads, options_.face_subset, options_.subset_max_crossings);
+    evf::SelectSubsetIfAsked(kernel_, frame, options_);
     kernel_.BeginFrame(frame);
     std::vector<std::vector<uint32_t>> per_face(kernel_.NumVisible());
     kernel_.template TraceAll<false>(
@@ -69,11 +61,7 @@ class EvfRayTesteRenderer final : public Renderer {
         [&](int worker, std::size_t, uint32_t, std::size_t p, const evf::RunResult& r, const RayAccumulator& acc) {
           out_.Add(image, p, r, acc, kernel_.GetWorker(worker).n);
         });
-    kernel_.CollectStats(stats);
-    if (options_.face_subset > 0) stats.counters["subset_faces"] = kernel_.SubsetSize();
-    out_.Finish(image, frame.scene.termination_opacity, stats, ledger_);
-    kernel_.ReportMemory(ledger_);
-    kernel_.ReportFrameMemory(ledger_);
+    evf::FinishTracedFrame(kernel_, out_, options_, frame, image, stats, ledger_);
     ledger_.Set("teste_counts", (offsets_.size() + counts_.size()) * sizeof(uint32_t), true);
   }
 
