@@ -27,6 +27,11 @@ struct alignas(64) FrameStats {
     return t;
   }
   void Merge(const FrameStats& o);
+  // Adds n to a kind of `degenerate` or `counters` only if n is not zero, so that a frame lists
+  // the kinds that happened.
+  static void AddIfAny(std::map<std::string, uint64_t>& kinds, const char* kind, uint64_t n) {
+    if (n) kinds[kind] += n;
+  }
 };
 
 }  // namespace tetcast

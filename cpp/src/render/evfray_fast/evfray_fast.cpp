@@ -406,15 +406,12 @@ class EvfRayFastRenderer final : public Renderer {
     st.face_crossings += t.crossings;
     st.boundary_entries += t.entries;
     st.reentries += t.run.reentries;
-    auto put = [](std::map<std::string, uint64_t>& m, const char* key, uint64_t v) {
-      if (v) m[key] += v;
-    };
-    put(st.degenerate, "perturbed", t.ties);
-    put(st.counters, "view_parallel_edges", t.zero_length);
-    put(st.degenerate, "step_bound", t.step_bound);
-    put(st.counters, "zero_weight_exits", t.no_weight);
+    FrameStats::AddIfAny(st.degenerate, "perturbed", t.ties);
+    FrameStats::AddIfAny(st.counters, "view_parallel_edges", t.zero_length);
+    FrameStats::AddIfAny(st.degenerate, "step_bound", t.step_bound);
+    FrameStats::AddIfAny(st.counters, "zero_weight_exits", t.no_weight);
     st.counters["visible_faces"] += visible_.size();
-    put(st.counters, "zero_volume_reoriented", model_.zero_volume_reoriented);
+    FrameStats::AddIfAny(st.counters, "zero_volume_reoriented", model_.zero_volume_reoriented);
   }
 
   RendererOptions options_;

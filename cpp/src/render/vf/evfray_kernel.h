@@ -569,23 +569,20 @@ class Kernel {
     st.face_crossings += t.face_crossings;
     st.boundary_entries += t.boundary_entries;
     st.reentries += t.reentries;
-    auto put = [](std::map<std::string, uint64_t>& m, const char* k, uint64_t v) {
-      if (v) m[k] += v;
-    };
-    put(st.degenerate, "edge", t.edge);
-    put(st.degenerate, "vertex", t.vertex);
-    put(st.degenerate, "perturbed", t.perturbed);
-    put(st.degenerate, "no_exit", t.no_exit);
-    put(st.degenerate, "step_bound", t.step_bound);
-    put(st.degenerate, "useset_resolved", t.useset_resolved);
-    put(st.degenerate, "useset_failed", t.useset_failed);
+    FrameStats::AddIfAny(st.degenerate, "edge", t.edge);
+    FrameStats::AddIfAny(st.degenerate, "vertex", t.vertex);
+    FrameStats::AddIfAny(st.degenerate, "perturbed", t.perturbed);
+    FrameStats::AddIfAny(st.degenerate, "no_exit", t.no_exit);
+    FrameStats::AddIfAny(st.degenerate, "step_bound", t.step_bound);
+    FrameStats::AddIfAny(st.degenerate, "useset_resolved", t.useset_resolved);
+    FrameStats::AddIfAny(st.degenerate, "useset_failed", t.useset_failed);
     st.counters["faces_computed"] += t.faces_computed;
     st.counters["faces_reused"] += t.faces_reused;
     st.counters["visible_faces"] += visible_.size();
     st.counters["peak_computed_faces"] = std::max<uint64_t>(st.counters["peak_computed_faces"], peak);
     st.counters["perturbations"] += t.perturbed;
-    put(st.counters, "edge_on_exits", t.edge_on_exit);
-    put(st.counters, "zero_volume_reoriented", model_.zero_volume_reoriented);
+    FrameStats::AddIfAny(st.counters, "edge_on_exits", t.edge_on_exit);
+    FrameStats::AddIfAny(st.counters, "zero_volume_reoriented", model_.zero_volume_reoriented);
   }
 
   // The structures' bytes (per-frame ones after a frame).
