@@ -10,13 +10,13 @@
 #include <memory>
 #include <string>
 
+#include "core/image.h"
 #include "core/progress.h"
 #include "integrate/integrator.h"
 #include "measure/frame_stats.h"
 #include "measure/memory_ledger.h"
 #include "measure/step_times.h"
 #include "mesh/mesh.h"
-#include "render/frame/image.h"
 #include "scene/camera.h"
 #include "scene/scene.h"
 
