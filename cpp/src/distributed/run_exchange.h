@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "distributed/process_part.h"
-#include "render/frame/image.h"
+#include "core/image.h"
 
 namespace tetcast::distributed {
 

@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "render/frame/image.h"
+#include "core/image.h"
 #include "render/frame/tile_bins.h"
 
 namespace tetcast::distributed {
