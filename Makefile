@@ -1,6 +1,7 @@
 # tetcast. The two entry points (README.md, "Quick start"):
 #   make reproduce   install what is missing, build the C++ (Release, build/), run the workflow
 #   make test        build Release and ASan+UBSan (build-asan/), run every check
+# Both install the Python package (python/tetcast/, `make python`) into .venv/.
 # Both can be run again at any time: each step does only what is not done yet.
 #
 # Variables (make VAR=value ...):
@@ -40,12 +41,13 @@ WORKFLOW_CONFIGS := $(filter-out configs/datasets.yaml,$(wildcard configs/*.yaml
 say = @printf '\n==> [%s] %s\n' "$$(date +%T)" "$(1)"
 
 .PHONY: help reproduce test bootstrap build build-asan build-perfinject build-cachestudy test-cpp test-asan test-python \
-        test-workflow test-fuzz test-perf perf-check perf-baseline bench clean accuracy hex bootstrap-paper test-slurm
+        test-workflow test-fuzz test-perf perf-check perf-baseline bench clean accuracy hex bootstrap-paper test-slurm \
+        python
 
 help:
 	@echo "make reproduce   install what is missing, build (Release), run the workflow ($(CONFIG))"
 	@echo "make test        build Release + ASan/UBSan, run C++ tests, pytest, workflow checks, fuzz"
-	@echo "parts: bootstrap build build-asan test-cpp test-asan test-python test-workflow test-fuzz clean"
+	@echo "parts: bootstrap build python build-asan test-cpp test-asan test-python test-workflow test-fuzz clean"
 
 bootstrap:
 	$(call say,bootstrap: Debian packages and the Python environment $(VENV)/)
@@ -61,12 +63,21 @@ build: bootstrap
 	cmake $(CMAKE_COMMON) -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
 	ninja -C $(BUILD) -j $(JOBS)
 
+# The Python package tetcast (python/tetcast/ and its nanobind extension, cpp/python/) into .venv/,
+# with the pinned build tools of requirements.txt (no build isolation: nothing is downloaded). It
+# compiles tetcast_core again, position-independent, in build-python/, which is kept, so that
+# installing again recompiles only what changed.
+BUILD_PYTHON_FLAGS := $(if $(shell command -v ccache),-C cmake.define.CMAKE_CXX_COMPILER_LAUNCHER=ccache)
+python: bootstrap
+	$(call say,python: the tetcast Python package into $(VENV)/ (built in build-python/))
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-build-isolation --no-deps $(BUILD_PYTHON_FLAGS) .
+
 build-asan: bootstrap
 	$(call say,build-asan: the unit tests with ASan+UBSan into $(BUILD_ASAN)/)
 	cmake $(CMAKE_COMMON) -B $(BUILD_ASAN) $(CMAKE_ASAN)
 	ninja -C $(BUILD_ASAN) -j $(JOBS) tetcast_tests
 
-reproduce: build build-cachestudy bootstrap-paper
+reproduce: build python build-cachestudy bootstrap-paper
 	$(call say,reproduce: workflow with $(CONFIG) into results/)
 	$(SNAKEMAKE) --configfile $(CONFIG) --cores $(JOBS)
 	@echo "reproduce: done; results are in results/ (see results/README.md)"
@@ -83,7 +94,7 @@ hex: build
 	$(call say,hex: analysis/hex_compare.py into results/)
 	$(PY) -m analysis.hex_compare --tetcast $(BUILD)/bin/tetcast --data-dir $(DATA_DIR) --size 512
 
-test: build build-asan build-perfinject build-cachestudy
+test: build python build-asan build-perfinject build-cachestudy
 	$(MAKE) --no-print-directory test-cpp test-asan test-python test-workflow test-fuzz test-perf test-slurm
 	@echo "test: every check passed"
 
@@ -101,6 +112,7 @@ test-asan:
 test-python:
 	$(call say,test-python: pytest tests/python)
 	TETCAST_PERFINJECT_BIN=$(abspath $(BUILD))/bin/tetcast-perfinject TETCAST_REQUIRE_PERF_SELFTEST=1 \
+	  TETCAST_REQUIRE_PYTHON_PACKAGE=1 \
 	  $(PY) -m pytest tests/python
 
 # The cache-study build (thesis chapter 8): EVF-Ray's kernel steps as separate functions, -O2 -g1,
@@ -195,4 +207,4 @@ test-slurm: build
 	bash scripts/test-slurm.sh
 
 clean:
-	rm -rf $(BUILD) $(BUILD_ASAN) $(BUILD_CACHESTUDY)
+	rm -rf $(BUILD) $(BUILD_ASAN) $(BUILD_CACHESTUDY) build-python

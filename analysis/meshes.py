@@ -61,8 +61,9 @@ def build_command(
         grid = data_dir / dataset.file(b["grid"]).path
         solution = data_dir / dataset.file(b["solution"]).path
         return [str(tetcast), "mesh", "plot3d", str(grid), str(solution), "--scalar", b["scalar"], "-o", str(output)]
-    if method == "convert":
-        cmd = [str(tetcast), "mesh", "convert", str(data_dir / dataset.file(b["input"]).path)]
+    if method in ("convert", "import"):
+        # convert: the formats the C++ reads; import: any that meshio reads, through the Python package
+        cmd = [str(tetcast), "mesh", method, str(data_dir / dataset.file(b["input"]).path)]
         if b.get("scalar"):
             cmd += ["--scalar", b["scalar"]]
         return cmd + ["-o", str(output)]

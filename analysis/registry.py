@@ -124,7 +124,7 @@ def _check_entry(registry: Registry, d: Dataset) -> None:
     if method == "plot3d":
         d.file(d.build["grid"])
         d.file(d.build["solution"])
-    elif method == "convert":
+    elif method in ("convert", "import"):
         d.file(d.build["input"])
     elif method == "refine":
         base = d.build["from"]

@@ -4,7 +4,10 @@
 # default ../shared/datasets, or the TETCAST_DATA_DIR environment variable). Sizes and sha256 sums are
 # those recorded in each folder's PROVENANCE.md; the workflow checks both before building a mesh.
 # `expected` holds the mesh counts verified when the data was collected (5 tets per hex for the
-# PLOT3D grids); a built mesh with other counts is an error.
+# PLOT3D grids); a built mesh with other counts is an error. `build.method` is one of plot3d (a
+# PLOT3D grid and solution), convert (a file the C++ reads: .off, legacy .vtk, .tcm), import (any
+# tetrahedral or hexahedral file meshio reads: .vtu, Gmsh .msh, .xdmf, Exodus .e; `tetcast mesh
+# import`, which needs the Python package, `make python`) and refine (another dataset's mesh).
 #
 # A dataset's checksum (the `dataset_sha256` provenance column) is the sha256 of the `sha256sum`
 # listing of its raw files in the order given here, so that, from the data directory,

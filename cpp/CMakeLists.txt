@@ -14,6 +14,7 @@ option(TETCAST_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(TETCAST_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(TETCAST_TESTS "Build the unit tests" ON)
 option(TETCAST_APPS "Build the command-line tools" ON)
+option(TETCAST_PYTHON "Build the Python extension tetcast._core (nanobind; pip install . sets it)" OFF)
 option(TETCAST_CACHE_STUDY "Cache-study build: EVF-Ray's kernel steps as separate, non-inlined functions (thesis ch. 8)" OFF)
 
 add_compile_options(-Wall -Wextra)
@@ -88,6 +89,11 @@ if(PAPI_FOUND)
 else()
   message(STATUS "PAPI not found: hardware counters will be recorded as missing")
 endif()
+if(TETCAST_PYTHON)
+  # Linked into a shared module. Position-independent code changes how globals are addressed, not
+  # the floating-point maths: the images stay those of the CLI (tests/python/test_python_package.py).
+  set_target_properties(tetcast_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 target_compile_definitions(tetcast_core PRIVATE
   TETCAST_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
   TETCAST_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
@@ -143,4 +149,8 @@ if(TETCAST_FUZZ)
     target_link_libraries(${name} PRIVATE tetcast_core)
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
   endforeach()
+endif()
+
+if(TETCAST_PYTHON)
+  add_subdirectory(python)
 endif()

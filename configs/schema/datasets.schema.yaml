@@ -45,6 +45,12 @@ $defs:
           input: {type: string, description: "role of the mesh file"}
           scalar: {type: string, description: "VTK point array (default: the file's first)"}
       - additionalProperties: false
+        required: [method, input]
+        properties:
+          method: {const: import}
+          input: {type: string, description: "role of a mesh file in any format meshio reads (.vtu, .msh, .xdmf, .e, ...), imported by `tetcast mesh import` (needs the Python package)"}
+          scalar: {type: string, description: "point array (default: the file's first)"}
+      - additionalProperties: false
         required: [method, from, levels]
         properties:
           method: {const: refine}

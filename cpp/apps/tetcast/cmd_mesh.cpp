@@ -4,6 +4,7 @@
 //                                              (PLOT3D grid + solution: 5 tets per hex, or the hexes)
 //   convert IN [--split-hexes] -o OUT          (.off / .vtk / .tcm -> .off / .tcm; hexes -> 12 tets each)
 //   refine IN --levels N -o OUT                (regular 1:8 refinement)
+//   import IN [--scalar NAME] -o OUT.tcm       (any file meshio reads; cmd_mesh_import.cpp)
 #include <cstdio>
 
 #include "commands.h"
@@ -125,6 +126,7 @@ void AddMeshCommand(CLI::App& app, Action& action) {
       };
     });
   }
+  AddMeshImportCommand(*mesh, action);
 }
 
 }  // namespace tetcast::cli

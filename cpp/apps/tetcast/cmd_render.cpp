@@ -1,6 +1,5 @@
 // `tetcast render --mesh M --algorithm A [--scene S] --size N --image out.png [--metrics out.json]`
 #include <cstdio>
-#include <filesystem>
 
 #include "commands.h"
 #include "core/atomic_file.h"
@@ -8,14 +7,12 @@
 #include "core/error.h"
 #include "io/image_io.h"
 #include "io/mesh_io.h"
-#include "measure/callgrind_region.h"
-#include "measure/cpu_stopwatch.h"
 #include "measure/metrics.h"
-#include "measure/papi_counters.h"
 #include "measure/process_memory.h"
 #include "measure/stopwatch.h"
 #include "render/frame/memory_estimate.h"
 #include "render/frame/registry.h"
+#include "run/measured_frame.h"
 
 namespace tetcast::cli {
 namespace {
@@ -27,14 +24,6 @@ struct RenderArgs {
   bool quiet = false;
 };
 
-// The scene to use when none is given: the dataset's own (scene_dir/<mesh name>.yaml) if there is
-// one, else scene_dir/default.yaml.
-std::string DefaultSceneFor(const std::string& mesh, const std::string& dir) {
-  const std::string own = dir + "/" + MeshName(mesh) + ".yaml";
-  if (std::filesystem::exists(own)) return own;
-  return dir + "/default.yaml";
-}
-
 int Run(const RenderArgs& a) {
   const std::string dir = a.scene_dir.empty() ? DefaultSceneDir() : a.scene_dir;
   std::vector<std::string> overrides = a.overrides;
@@ -43,75 +32,38 @@ int Run(const RenderArgs& a) {
     overrides.push_back("image.height=" + std::to_string(a.size));
   }
   if (a.threads > 0) overrides.push_back("threads=" + std::to_string(a.threads));
-  const Scene scene = LoadScene(a.scene.empty() ? DefaultSceneFor(a.mesh, dir) : a.scene, dir, overrides);
-  auto renderer = MakeRenderer(a.algorithm, RendererOptions::FromScene(scene));
+  const Scene scene = LoadScene(a.scene.empty() ? DefaultSceneFor(MeshName(a.mesh), dir) : a.scene, dir, overrides);
+  RendererNamed(a.algorithm);  // an unknown name fails before a large mesh is loaded
 
-  RunRecord run;
-  run.algorithm = a.algorithm;
-  run.mesh_file = a.mesh;
-  run.scene = &scene;
   Stopwatch load_clock;
   const Mesh mesh = LoadMesh(a.mesh);
-  run.times.load = load_clock.Seconds();
-  run.mesh = &mesh;
-  run.mesh_sha256 = a.mesh.rfind("synth:", 0) == 0
-                        ? Sha256Bytes(mesh.tets.data(), mesh.tets.size() * sizeof(Tet))
-                        : Sha256File(a.mesh);
-  run.memory.peak_rss_load = PeakRssBytes();
+  const double load_seconds = load_clock.Seconds();
+  const std::string mesh_sha256 = a.mesh.rfind("synth:", 0) == 0
+                                      ? Sha256Bytes(mesh.tets.data(), mesh.tets.size() * sizeof(Tet))
+                                      : Sha256File(a.mesh);
+  const std::size_t peak_rss_load = PeakRssBytes();
   if (!a.quiet)
     std::fprintf(stderr, "tetcast render: %s on %s (%zu tets, %zu hexes), scene %s, %dx%d\n", a.algorithm.c_str(),
                  a.mesh.c_str(), mesh.NumTets(), mesh.NumHexes(), scene.name.c_str(), scene.width, scene.height);
 
-  const auto integrator = MakeIntegrator(scene.integrator, scene.tf, scene.source);
-  run.integrator_bytes = integrator->Bytes();
-  run.memory.rss_reset_supported = ResetPeakRss();
-  Stopwatch prep_clock;
-  renderer->Prepare(mesh);
-  run.times.preprocess = prep_clock.Seconds();
-  run.memory.peak_rss_preprocess = PeakRssBytes();
+  FrameRequest request;
+  request.algorithm = a.algorithm;
+  request.memory_limit = a.memory_limit.empty() ? 0 : ParseByteSize(a.memory_limit, "--memory-limit");
+  request.keeps_float_copy = !a.npy.empty();
+  request.keeps_png = !a.image.empty();
+  MeasuredFrame frame = RenderMeasuredFrame(request, scene, mesh);
+  frame.times.load = load_seconds;
+  frame.memory.peak_rss_load = peak_rss_load;
 
-  const FrameInput frame = MakeFrameInput(scene, mesh, *integrator);
-  // Refuse (exit 3) before the frame allocates, rather than be killed for running out of memory.
-  const std::size_t memory_limit =
-      a.memory_limit.empty() ? DefaultMemoryLimit() : ParseByteSize(a.memory_limit, "--memory-limit");
-  const MemoryEstimate estimate = EstimateFrameMemory(a.algorithm, RendererOptions::FromScene(scene),
-                                                      renderer->Memory(), mesh, frame.view, !a.npy.empty(),
-                                                      !a.image.empty());
-  CheckMemoryLimit(a.algorithm, estimate, memory_limit);
-  Image image(frame.view.width, frame.view.height);
-  run.memory.framebuffer = image.Bytes();
-  FrameStats stats;
-  renderer->PrepareFrame(frame);
-  PapiCounters papi;  // probed here, outside the timed frame
-  ResetPeakRss();
-  papi.Start();
-  Stopwatch frame_clock;
-  CpuStopwatch frame_cpu_clock;
-  BeginCallgrindRegion();
-  renderer->Render(frame, image, stats);
-  EndCallgrindRegion();
-  run.times.frame = frame_clock.Seconds();
-  const double frame_cpu = frame_cpu_clock.Seconds();
-  papi.Stop();
-  run.papi = papi.ToJson();
-  run.memory.peak_rss_frame = PeakRssBytes();
-  run.ledger = &renderer->Memory();
-  run.stats = &stats;
-
-  if (!a.image.empty()) WritePng(image, scene.background, scene.quantize, a.image);
-  if (!a.npy.empty()) WriteNpy(image, scene.background, a.npy);
-  if (!a.metrics.empty()) {
-    auto metrics = MetricsJson(run);
-    metrics["time_s"]["frame_cpu"] = frame_cpu;  // process CPU seconds of the frame, all threads
-    metrics["memory_estimate_bytes"] = estimate.Total();
-    metrics["memory_limit_bytes"] = memory_limit;
-    WriteTextAtomically(a.metrics, metrics.dump(2) + "\n");
-  }
+  if (!a.image.empty()) WritePng(frame.image, scene.background, scene.quantize, a.image);
+  if (!a.npy.empty()) WriteNpy(frame.image, scene.background, a.npy);
+  if (!a.metrics.empty())
+    WriteTextAtomically(a.metrics, frame.MetricsJson(a.algorithm, a.mesh, mesh_sha256, mesh, scene).dump(2) + "\n");
   if (!a.quiet)
     std::fprintf(stderr, "tetcast render: frame %.3f s (preprocess %.3f s), %llu rays, %llu steps, %llu lost\n",
-                 run.times.frame, run.times.preprocess, static_cast<unsigned long long>(stats.rays),
-                 static_cast<unsigned long long>(stats.face_crossings),
-                 static_cast<unsigned long long>(stats.rays_lost));
+                 frame.times.frame, frame.times.preprocess, static_cast<unsigned long long>(frame.stats.rays),
+                 static_cast<unsigned long long>(frame.stats.face_crossings),
+                 static_cast<unsigned long long>(frame.stats.rays_lost));
   return 0;
 }
 

@@ -23,6 +23,16 @@ std::array<float, 4> Final(const Pixel& p, const std::array<double, 3>& bg) {
 
 }  // namespace
 
+std::vector<float> ComposeOverBackground(const Image& image, const std::array<double, 3>& background) {
+  std::vector<float> data;
+  data.reserve(image.size() * 4);
+  for (std::size_t i = 0; i < image.size(); ++i) {
+    const auto c = Final(image[i], background);
+    data.insert(data.end(), c.begin(), c.end());
+  }
+  return data;
+}
+
 void WritePng(const Image& image, const std::array<double, 3>& background, Quantize quantize,
               const std::string& path) {
   WriteFileAtomically(path, [&](std::FILE* f) {
@@ -68,12 +78,7 @@ void WriteNpy(const Image& image, const std::array<double, 3>& background, const
   out += static_cast<char>(hl & 0xff);
   out += static_cast<char>(hl >> 8);
   out += header;
-  std::vector<float> data;
-  data.reserve(image.size() * 4);
-  for (std::size_t i = 0; i < image.size(); ++i) {
-    const auto c = Final(image[i], background);
-    data.insert(data.end(), c.begin(), c.end());
-  }
+  const std::vector<float> data = ComposeOverBackground(image, background);
   out.append(reinterpret_cast<const char*>(data.data()), data.size() * sizeof(float));
   WriteTextAtomically(path, out);
 }

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "render/frame/image.h"
 
@@ -12,6 +13,9 @@ namespace tetcast {
 
 enum class Quantize;
 
+// The frame as the .npy holds it: float32 H x W x 4, row-major, colour composited over
+// `background` (not clamped) and the ray's opacity; what the Python package hands out as an array.
+std::vector<float> ComposeOverBackground(const Image& image, const std::array<double, 3>& background);
 void WritePng(const Image& image, const std::array<double, 3>& background, Quantize quantize,
               const std::string& path);
 void WriteNpy(const Image& image, const std::array<double, 3>& background, const std::string& path);

@@ -43,14 +43,19 @@ Mesh ReadAnyFormat(const std::string& path, const LoadOptions& options) {
 
 Mesh LoadMesh(const std::string& path, const LoadOptions& options, ValidationReport* report) {
   Mesh mesh = ReadAnyFormat(path, options);
+  if (mesh.source.empty()) mesh.source = path;
+  ValidateForRendering(mesh, report);
+  return mesh;
+}
+
+void ValidateForRendering(Mesh& mesh, ValidationReport* report) {
   // Readers accept an empty mesh (it is well-formed), but every command would then work on
   // nothing: almost surely a wrong file, e.g. a VTK surface written with zero cells.
   if (mesh.tets.empty() && mesh.hexes.empty())
-    throw InputError(path, "", "has no tetrahedra and no hexahedra (" + std::to_string(mesh.points.size()) +
-                                   " vertices); there is nothing to render");
+    throw InputError(mesh.source, "", "has no tetrahedra and no hexahedra (" + std::to_string(mesh.points.size()) +
+                                          " vertices); there is nothing to render");
   const ValidationReport r = ValidateAndOrient(mesh);
   if (report) *report = r;
-  return mesh;
 }
 
 void SaveMesh(const Mesh& mesh, const std::string& path) {

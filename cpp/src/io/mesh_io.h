@@ -19,6 +19,9 @@ struct LoadOptions {
 // A mesh without cells is an InputError.
 Mesh LoadMesh(const std::string& path, const LoadOptions& options = {},
               ValidationReport* report = nullptr);
+// What LoadMesh does to a mesh once read, for a mesh made elsewhere (the Python package's arrays):
+// a mesh without cells is an InputError naming mesh.source; then ValidateAndOrient.
+void ValidateForRendering(Mesh& mesh, ValidationReport* report = nullptr);
 // .off or .tcm by extension.
 void SaveMesh(const Mesh& mesh, const std::string& path);
 

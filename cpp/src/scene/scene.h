@@ -69,9 +69,15 @@ struct Scene {
 Scene LoadScene(const std::string& file_or_name, const std::string& scene_dir,
                 const std::vector<std::string>& overrides = {});
 
-// A scene from YAML text (tests, generated sweeps); `name` stands in for the file in messages.
+// A scene from YAML text (tests, generated sweeps, the Python package's scene dicts); `name`
+// stands in for the file in messages; `overrides` as for LoadScene.
 Scene SceneFromYaml(const std::string& yaml, const std::string& name = "inline",
-                    const std::string& scene_dir = "");
+                    const std::string& scene_dir = "", const std::vector<std::string>& overrides = {});
+
+// The scene a mesh is rendered with when none is given: the dataset's own
+// (scene_dir/<mesh_name>.yaml, mesh_name as MeshName in measure/metrics.h makes it from a path)
+// if there is one, else scene_dir/default.yaml.
+std::string DefaultSceneFor(const std::string& mesh_name, const std::string& scene_dir);
 
 // The directory holding the scene files: $TETCAST_SCENE_DIR, else configs/scenes found from the
 // current directory or from the executable's location.

@@ -1,0 +1,28 @@
+"""examples/speed_accuracy.py runs on a .vtu and writes its figure (small, so that it is cheap)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from python_package import REPO, import_package
+
+tetcast = import_package()
+meshio = pytest.importorskip("meshio")
+
+
+def test_speed_accuracy_example(tmp_path: Path) -> None:
+    box = tetcast.read("synth:box")
+    vtu = tmp_path / "box.vtu"
+    meshio.write(vtu, meshio.Mesh(np.array(box.points), [("tetra", np.array(box.tets, dtype=np.int64))],
+                                  point_data={"density": np.array(box.point_scalars)}))
+    out = tmp_path / "figure.png"
+    r = subprocess.run([sys.executable, str(REPO / "examples" / "speed_accuracy.py"), str(vtu), "--size", "24",
+                        "-o", str(out)], capture_output=True, text=True, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert out.stat().st_size > 10_000 and out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert f"wrote {out}" in r.stdout
