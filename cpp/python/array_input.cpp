@@ -53,7 +53,9 @@ void CheckShapeAndLayout(const AnyArray& a, const char* name, std::size_t ndim, 
   shape += a.ndim() == 1 ? ",)" : ")";
   if (a.ndim() != ndim || (ndim == 2 && columns > 0 && a.shape(1) != columns))
     throw nb::value_error((std::string(name) + " has shape " + shape + "; expected " + expected).c_str());
-  // C order, in elements; a dimension of length 1 may have any stride (numpy's own rule).
+  // C order, in elements; a dimension of length 1 may have any stride (numpy's own rule), and an
+  // empty array has no layout to speak of.
+  if (a.size() == 0) return;
   int64_t want = 1;
   for (std::size_t i = a.ndim(); i-- > 0;) {
     if (a.shape(i) != 1 && a.stride(i) != want)

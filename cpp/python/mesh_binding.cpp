@@ -50,7 +50,7 @@ BoundMesh FromArrays(const AnyArray& points, const AnyArray& scalars, std::optio
   m.scalar_name = scalar_name;
   const std::vector<double> xyz = ReadReals(points, "points");
   m.points.resize(points.shape(0));
-  if (!xyz.empty()) std::memcpy(m.points.data(), xyz.data(), xyz.size() * sizeof(double));
+  if (!xyz.empty()) std::memcpy(static_cast<void*>(m.points.data()), xyz.data(), xyz.size() * sizeof(double));
   m.scalars = ReadReals(scalars, "point_scalars");
   if (tets) ReadCells<4>(*tets, "tets", m.points.size(), m.tets);
   if (hexes) ReadCells<8>(*hexes, "hexes", m.points.size(), m.hexes);
@@ -96,7 +96,7 @@ void BindMesh(nb::module_& m) {
   nb::class_<BoundMesh>(m, "Mesh")
       .def_prop_ro("points", [](nb::handle self) {
         const Mesh& mesh = nb::cast<const BoundMesh&>(self).mesh;
-        return View(&mesh.points.data()->x, mesh.points.size(), 3, self);
+        return View(mesh.points.empty() ? nullptr : &mesh.points.front().x, mesh.points.size(), 3, self);
       })
       .def_prop_ro("point_scalars", [](nb::handle self) {
         const Mesh& mesh = nb::cast<const BoundMesh&>(self).mesh;

@@ -86,9 +86,11 @@ class Mesh:
         for note in cells.notes():
             print(f"tetcast: {source}: {note}", file=sys.stderr)
         name, values = _point_scalar(point_data, scalar, source)
+        tets, hexes = cells.joined("tets"), cells.joined("hexes")
         core = _core.mesh_from_arrays(np.ascontiguousarray(points, dtype=np.float64),
                                       np.ascontiguousarray(values, dtype=np.float64),
-                                      cells.joined("tets"), cells.joined("hexes"), name, source)
+                                      None if tets is None else _array(tets, "tets"),
+                                      None if hexes is None else _array(hexes, "hexes"), name, source)
         return cls(core)
 
     # --- what it is ------------------------------------------------------------------------------
@@ -133,11 +135,12 @@ class Mesh:
 
 
 def read(path: str | os.PathLike[str], scalar: str | None = None) -> Mesh:
-    """Reads a mesh file: ``.tcm``, ``.off``, legacy ``.vtk`` and ``synth:NAME`` by the C++ readers
-    (exactly as the CLI reads them), any other format meshio reads (``.vtu``, Gmsh ``.msh``,
-    ``.xdmf``, Exodus ``.e``, ...) through meshio. ``scalar``: the point array to use."""
+    """Reads a mesh file: ``.tcm``, ``.off``, ASCII legacy ``.vtk`` and ``synth:NAME`` by the C++
+    readers (exactly as the CLI reads them); any other format meshio reads (``.vtu``, Gmsh ``.msh``,
+    ``.xdmf``, Exodus ``.e``, binary legacy ``.vtk``, ...) through meshio. ``scalar``: the point
+    array to use."""
     text = os.fspath(path)
-    if text.startswith("synth:") or Path(text).suffix.lower() in NATIVE_SUFFIXES:
+    if text.startswith("synth:") or (Path(text).suffix.lower() in NATIVE_SUFFIXES and not _binary_legacy_vtk(text)):
         return Mesh(_core.read_mesh(text, scalar or ""))
     if not Path(text).is_file():
         raise TetcastError(f"{text}: no such file")
@@ -148,9 +151,23 @@ def read(path: str | os.PathLike[str], scalar: str | None = None) -> Mesh:
                           f".tcm, .off and legacy .vtk") from e
     try:
         m = meshio.read(text)
-    except Exception as e:  # meshio raises many types (ReadError, KeyError, ValueError, ...)
+    # meshio raises many types (ReadError, KeyError, ValueError, ...), and its XML readers call
+    # sys.exit on a parse error: each is this file's fault, not the caller's program's.
+    except (Exception, SystemExit) as e:
         raise TetcastError(f"{text}: meshio cannot read it: {type(e).__name__}: {e}") from e
     return Mesh.from_meshio(m, scalar=scalar, source=text)
+
+
+def _binary_legacy_vtk(path: str) -> bool:
+    """A legacy VTK file in binary (its third line says so), which only meshio reads."""
+    if not path.lower().endswith(".vtk"):
+        return False
+    try:
+        with open(path, "rb") as f:
+            lines = [f.readline(256) for _ in range(3)]
+    except OSError:
+        return False  # the C++ reader names the problem
+    return lines[0].startswith(b"# vtk DataFile") and lines[2].strip().upper() == b"BINARY"
 
 
 def read_plot3d(grid: str | os.PathLike[str], solution: str | os.PathLike[str], scalar: str = "density",
@@ -163,19 +180,23 @@ def read_plot3d(grid: str | os.PathLike[str], solution: str | os.PathLike[str], 
 def _array(value: Any, name: str) -> Any:
     """numpy arrays pass as they are (their layout is checked by the core binding); other
     sequences become arrays first."""
-    if isinstance(value, np.ndarray):
-        if value.dtype == object:
-            raise ValueError(f"{name} has dtype object; expected a numeric array")
-        return value
-    try:
-        return np.asarray(value)
-    except (TypeError, ValueError) as e:
-        raise ValueError(f"{name} is not an array: {e}") from e
+    if not isinstance(value, np.ndarray):
+        try:
+            value = np.asarray(value)
+        except (TypeError, ValueError) as e:
+            raise ValueError(f"{name} is not an array: {e}") from e
+    if value.dtype == object:
+        raise ValueError(f"{name} has dtype object; expected a numeric array")
+    if not value.dtype.isnative:
+        # Big-endian data (binary legacy VTK, some HDF5 files): the core reads native numbers only.
+        value = value.astype(value.dtype.newbyteorder("="))
+    return value
 
 
 def _split_cells(cells: Any) -> tuple[Any, Any]:
     """(tets, hexes) from one (M, 4) or (M, 8) array or a sequence of them."""
-    blocks = [cells] if isinstance(cells, np.ndarray) else list(cells) if isinstance(cells, Sequence) else None
+    blocks = ([cells] if isinstance(cells, np.ndarray)
+              else list(cells) if isinstance(cells, Sequence) and not isinstance(cells, (str, bytes)) else None)
     if blocks is None:
         raise ValueError(f"cells must be an (M, 4) or (M, 8) array or a list of them, not {type(cells).__name__}")
     if blocks and not isinstance(blocks[0], np.ndarray) and np.ndim(blocks[0]) == 1:

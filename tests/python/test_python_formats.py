@@ -39,7 +39,8 @@ def write(path: Path, fmt: str, points, cells: list[tuple[str, np.ndarray]], sca
         # Gmsh files tag every cell with its physical and elementary entity.
         m.cell_data = {"gmsh:physical": [np.ones(len(c), dtype=np.int32) for _, c in cells],
                        "gmsh:geometrical": [np.ones(len(c), dtype=np.int32) for _, c in cells]}
-    meshio.write(path, m, file_format=FORMATS[fmt][1], **({"binary": False} if fmt == "gmsh2" else {}))
+    # Legacy VTK in ASCII, the C++ reader's; binary legacy files go through meshio (test below).
+    meshio.write(path, m, file_format=FORMATS[fmt][1], **({"binary": False} if fmt == "vtk-legacy" else {}))
 
 
 @pytest.mark.parametrize("fmt", sorted(FORMATS))
@@ -68,11 +69,19 @@ def test_hexes_round_trip(fmt: str, tmp_path: Path) -> None:
 def test_boundary_cells_are_dropped_and_said(box, tmp_path: Path, capfd) -> None:
     path = tmp_path / "with_boundary.msh"
     tris = np.array([[0, 1, 2], [1, 2, 3]])
-    write(path, "gmsh4", np.array(box.points), [("tetra", np.array(box.tets, dtype=np.int64)), ("triangle", tris)],
+    write(path, "gmsh2", np.array(box.points), [("tetra", np.array(box.tets, dtype=np.int64)), ("triangle", tris)],
           np.array(box.point_scalars))
     m = tetcast.read(path)
     assert np.array_equal(m.tets, box.tets)
     assert "dropped 2 triangle cells" in capfd.readouterr().err
+
+
+def test_binary_legacy_vtk_goes_through_meshio(box, tmp_path: Path) -> None:
+    path = tmp_path / "binary.vtk"
+    meshio.write(path, meshio.Mesh(np.array(box.points), [("tetra", np.array(box.tets, dtype=np.int64))],
+                                   point_data={"density": np.array(box.point_scalars)}), binary=True)
+    m = tetcast.read(path)
+    assert np.array_equal(m.tets, box.tets) and np.array_equal(m.points, box.points)
 
 
 def test_wedges_pyramids_and_quadratic_cells_are_refused_with_type_and_count(tmp_path: Path) -> None:

@@ -44,13 +44,23 @@ def test_float32_and_int32_inputs_are_read(box) -> None:
     assert np.array_equal(m.tets, box.tets)
 
 
+def test_big_endian_arrays_are_read(box) -> None:
+    m = tetcast.Mesh.from_arrays(np.asarray(box.points, dtype=">f8"), np.asarray(box.tets, dtype=">i4"),
+                                 np.asarray(box.point_scalars, dtype=">f4"))
+    assert np.array_equal(m.points, box.points) and np.array_equal(m.tets, box.tets)
+
+
 def test_hexes_and_mixed_cells() -> None:
     points, hexes, scalars = hex_grid(2)
     m = tetcast.Mesh.from_arrays(points, hexes, scalars)
     assert len(m.hexes) == 8 and len(m.tets) == 0
     assert m.info()["hexes"] == 8
-    frame = tetcast.render(m, algorithm="bunyk", size=16)
+    frame = tetcast.render(m, algorithm="meray", size=16)
     assert frame.image.shape == (16, 16, 4) and frame.image[..., 3].max() > 0
+    with pytest.raises(tetcast.RefusedError, match=r"bunyk: mesh 'arrays' has 8 hexahedra"):
+        tetcast.render(m, algorithm="bunyk", size=16)
+    both = tetcast.Mesh.from_arrays(points, [np.array([[0, 1, 3, 9]]), hexes], scalars)
+    assert len(both.tets) == 1 and len(both.hexes) == 8
 
 
 def test_an_inverted_tet_is_oriented_as_the_cli_does() -> None:
