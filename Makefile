@@ -70,7 +70,8 @@ build: bootstrap
 BUILD_PYTHON_FLAGS := $(if $(shell command -v ccache),-C cmake.define.CMAKE_CXX_COMPILER_LAUNCHER=ccache)
 python: bootstrap
 	$(call say,python: the tetcast Python package into $(VENV)/ (built in build-python/))
-	$(PY) -m pip install --quiet --disable-pip-version-check --no-build-isolation --no-deps $(BUILD_PYTHON_FLAGS) .
+	CMAKE_BUILD_PARALLEL_LEVEL=$(JOBS) $(PY) -m pip install --quiet --disable-pip-version-check --no-build-isolation \
+	  --no-deps $(BUILD_PYTHON_FLAGS) .
 
 build-asan: bootstrap
 	$(call say,build-asan: the unit tests with ASan+UBSan into $(BUILD_ASAN)/)
