@@ -60,9 +60,9 @@ def main() -> None:
         ax.axis("off")
     ax = fig.add_subplot(grid[lines, :])
     for name, frame, error in drawn:
-        ax.scatter(frame.times["frame"], max(error["rmse"], 1e-7), label=name)
-        ax.annotate(name, (frame.times["frame"], max(error["rmse"], 1e-7)), fontsize=8,
-                    xytext=(4, 2), textcoords="offset points")
+        rmse = max(error["rmse"], 1e-12)  # an image identical to the reference's, on the log axis
+        ax.scatter(frame.times["frame"], rmse, label=name)
+        ax.annotate(name, (frame.times["frame"], rmse), fontsize=8, xytext=(4, 2), textcoords="offset points")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("frame time (s)")

@@ -38,7 +38,7 @@ THESIS_GEOMETRY = {"I1": "32768,8,64", "D1": "32768,8,64", "LL": "4194304,16,64"
 # Callgrind's function patterns: a leading "*" (its matching of "(anonymous namespace)" in
 # --dump-before fails otherwise); the full signature, so that Render's lambdas do not match.
 RENDER_FUNCTION = "*Renderer<*>::Render(tetcast::FrameInput const&, tetcast::Image&, tetcast::FrameStats&)"
-# tetcast render calls these just before and just after the frame (apps/tetcast/cmd_render.cpp).
+# tetcast render calls these just before and just after the frame (cpp/src/run/measured_frame.cpp).
 FRAME_START = "tetcast::PapiCounters::Start()"
 FRAME_END = "tetcast::PapiCounters::Stop()"
 # Template arguments may nest (ME-Ray's is MeRayFamilyRenderer<float, ...CreatedFaces<float> >).
