@@ -4,7 +4,8 @@ frame time, as one matplotlib figure.
 
     python examples/speed_accuracy.py MESH.vtu [--scalar NAME] [--size 256] [--threads 2] [-o out.png]
 
-Without a mesh it renders tetcast's synthetic box (synth:box). The renderers that cannot draw the
+Without a mesh it renders tetcast's synthetic box (synth:box). speed_accuracy.ipynb is the same
+as a notebook (it calls figure() below). The renderers that cannot draw the
 mesh (the tets-only ones on hexahedra, say) are listed with the reason instead of an image.
 """
 
@@ -13,32 +14,20 @@ from __future__ import annotations
 import argparse
 import math
 
-import matplotlib
-
-matplotlib.use("Agg")  # writes a file; in a notebook, drop this line and the figure shows inline
 import matplotlib.pyplot as plt
 
 import tetcast
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("mesh", nargs="?", default="synth:box", help="mesh file (default: synth:box)")
-    parser.add_argument("--scalar", help="point array to render (default: the file's first)")
-    parser.add_argument("--size", type=int, default=256, help="image width and height")
-    parser.add_argument("--threads", type=int, default=1)
-    parser.add_argument("-o", "--output", default="speed_accuracy.png", help="figure to write")
-    args = parser.parse_args()
-
-    mesh = tetcast.read(args.mesh, scalar=args.scalar)
-    print(mesh)
-    reference = tetcast.render(mesh, "reference", size=args.size, threads=args.threads)
+def figure(mesh: tetcast.Mesh, size: int = 256, threads: int = 1):
+    """The figure, and (name, frame or None, error dict or the reason it was not drawn) per renderer."""
+    reference = tetcast.render(mesh, "reference", size=size, threads=threads)
     rows = []
     for a in tetcast.algorithms():
         if not a["available"] or a["name"] == "reference":
             continue
         try:
-            frame = tetcast.render(mesh, a["name"], size=args.size, threads=args.threads)
+            frame = tetcast.render(mesh, a["name"], size=size, threads=threads)
         except (tetcast.TetcastError, tetcast.RefusedError) as e:
             rows.append((a["name"], None, str(e)))
             continue
@@ -67,9 +56,24 @@ def main() -> None:
     ax.set_yscale("log")
     ax.set_xlabel("frame time (s)")
     ax.set_ylabel("RMSE against reference")
-    ax.set_title(f"{mesh.source}: {len(mesh.tets)} tets, {len(mesh.hexes)} hexes, {args.size}x{args.size}, "
-                 f"{args.threads} thread(s)", fontsize=9)
+    ax.set_title(f"{mesh.source}: {len(mesh.tets)} tets, {len(mesh.hexes)} hexes, {size}x{size}, "
+                 f"{threads} thread(s)", fontsize=9)
     fig.tight_layout()
+    return fig, rows
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("mesh", nargs="?", default="synth:box", help="mesh file (default: synth:box)")
+    parser.add_argument("--scalar", help="point array to render (default: the file's first)")
+    parser.add_argument("--size", type=int, default=256, help="image width and height")
+    parser.add_argument("--threads", type=int, default=1)
+    parser.add_argument("-o", "--output", default="speed_accuracy.png", help="figure to write")
+    args = parser.parse_args()
+    plt.switch_backend("Agg")  # a file, not a window (in a notebook the figure shows inline)
+    mesh = tetcast.read(args.mesh, scalar=args.scalar)
+    print(mesh)
+    fig, rows = figure(mesh, args.size, args.threads)
     fig.savefig(args.output, dpi=100)
     for name, _, error in rows:
         if isinstance(error, str):

@@ -26,3 +26,19 @@ def test_speed_accuracy_example(tmp_path: Path) -> None:
     assert r.returncode == 0, r.stderr
     assert out.stat().st_size > 10_000 and out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert f"wrote {out}" in r.stdout
+
+
+def test_the_notebook_runs(tmp_path: Path, monkeypatch) -> None:
+    """Its code cells, in order, with the mesh path set to a small synthetic mesh."""
+    nbformat = pytest.importorskip("nbformat")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    nb = nbformat.read(REPO / "examples" / "speed_accuracy.ipynb", as_version=4)
+    nbformat.validate(nb)
+    monkeypatch.syspath_prepend(str(REPO / "examples"))
+    namespace: dict = {}
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            exec(cell.source.replace("size=256", "size=16"), namespace)
+    assert namespace["fig"].axes and any(r[1] is not None for r in namespace["rows"])
