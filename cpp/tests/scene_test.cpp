@@ -82,6 +82,28 @@ TEST(Scene, ExtendsAndOverrides) {
   EXPECT_THROW(LoadScene("spx2", RepoSceneDir(), {"precision"}), InputError);
 }
 
+TEST(Scene, OverridesOfYamlTextComeAfterIt) {
+  // The Python package's scene dicts: YAML text, then the --size/--threads/--set overrides.
+  const Scene s = SceneFromYaml("{extends: spx, image: {width: 20, height: 30}, threads: 1}", "scene dict",
+                                RepoSceneDir(), {"image.width=64", "threads=2"});
+  EXPECT_EQ(s.width, 64);
+  EXPECT_EQ(s.height, 30);
+  EXPECT_EQ(s.threads, 2);
+  EXPECT_DOUBLE_EQ(s.extinction_scale, 6.0);  // from spx.yaml through extends
+  try {
+    SceneFromYaml("{}", "scene dict", RepoSceneDir(), {"colour=red"});
+    FAIL() << "an unknown override key was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("scene dict (--set)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("colour"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Scene, DefaultSceneForAMeshIsItsOwnElseDefault) {
+  EXPECT_EQ(DefaultSceneFor("blunt", RepoSceneDir()), RepoSceneDir() + "/blunt.yaml");
+  EXPECT_EQ(DefaultSceneFor("my-own-mesh", RepoSceneDir()), RepoSceneDir() + "/default.yaml");
+}
+
 TEST(Scene, WorkSplitKey) {
   const Scene d = SceneFromYaml("threads: 2\n", "x.yaml");
   EXPECT_EQ(d.work_split, WorkSplit::kVisibleFaces);
