@@ -3,6 +3,7 @@ rendering, and every kind of bad input becoming a clear exception (never a crash
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 import threading
@@ -77,7 +78,9 @@ def test_save_and_read_round_trip(box, tmp_path: Path) -> None:
     again = tetcast.read(out)
     assert np.array_equal(again.points, box.points) and np.array_equal(again.tets, box.tets)
     assert again.info()["file"] == str(out)
-    assert subprocess.run([str(TETCAST), "info", str(out)], capture_output=True).returncode == 0 or not TETCAST.exists()
+    if TETCAST.exists():  # and the CLI reads what the package wrote
+        cli = subprocess.run([str(TETCAST), "info", str(out), "--json"], capture_output=True, text=True, check=True)
+        assert json.loads(cli.stdout)["tets"] == len(box.tets)
 
 
 def test_render_returns_image_stats_and_memory(box) -> None:
