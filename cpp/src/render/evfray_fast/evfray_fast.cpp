@@ -190,8 +190,15 @@ class EvfRayFastRenderer final : public Renderer {
       }
       return;
     }
+    // The progress line of long frames counts visible faces (per group of them with threads); a
+    // tile split shows the elapsed time only, its faces being cut by tiles.
+    Progress* const progress = frame_->progress;
+    if (progress && options_.work_split != WorkSplit::kImageTiles) progress->Start(n, "visible faces");
     if (threads == 1) {
-      for (std::size_t i = 0; i < n; ++i) TraceFace(visible_[i], whole, workers_[0], image, policy);
+      for (std::size_t i = 0; i < n; ++i) {
+        TraceFace(visible_[i], whole, workers_[0], image, policy);
+        if (progress) progress->Add();
+      }
       return;
     }
     if (options_.work_split == WorkSplit::kImageTiles) {
@@ -205,6 +212,7 @@ class EvfRayFastRenderer final : public Renderer {
       const std::size_t end = std::min(n, (g + 1) * kFacesPerGroup);
       for (std::size_t i = g * kFacesPerGroup; i < end; ++i)
         TraceFace(visible_[i], whole, workers_[worker], image, policy);
+      if (progress) progress->Add(end - g * kFacesPerGroup);
     });
   }
 

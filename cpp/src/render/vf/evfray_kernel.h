@@ -546,8 +546,15 @@ class Kernel {
       }
       return;
     }
+    // The progress line of long frames counts visible faces (per group of them with threads); a
+    // tile split shows the elapsed time only, its faces being cut by tiles.
+    Progress* const progress = frame_->progress;
+    if (progress && split != WorkSplit::kImageTiles) progress->Start(n, "visible faces");
     if (threads == 1) {
-      for (std::size_t i = 0; i < n; ++i) vf(i, image, 0);
+      for (std::size_t i = 0; i < n; ++i) {
+        vf(i, image, 0);
+        if (progress) progress->Add();
+      }
       return;
     }
     if (split == WorkSplit::kImageTiles) {
@@ -559,6 +566,7 @@ class Kernel {
     ParallelFor(groups, threads, [&](std::size_t g, int worker) {
       const std::size_t end = std::min(n, (g + 1) * kFacesPerGroup);
       for (std::size_t i = g * kFacesPerGroup; i < end; ++i) vf(i, image, worker);
+      if (progress) progress->Add(end - g * kFacesPerGroup);
     });
   }
 
