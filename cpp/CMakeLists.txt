@@ -68,14 +68,9 @@ add_custom_target(tetcast_build_info ALL
   BYPRODUCTS ${BUILD_INFO_CPP}
   COMMENT "Recording git commit")
 
+# Every fuzz target links the whole core: the differential target (fuzz/fuzz_renderers.cpp) runs
+# every renderer, the scene target renders a frame.
 file(GLOB_RECURSE TETCAST_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-if(TETCAST_FUZZ AND NOT TETCAST_APPS AND NOT TETCAST_TESTS)
-  # The fuzz targets exercise the readers only: a fuzz-only build compiles core/, io/ and mesh/ and
-  # not the renderers, which keeps the clang+ASan build in `make test` short.
-  file(GLOB_RECURSE TETCAST_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp
-       ${CMAKE_CURRENT_SOURCE_DIR}/src/io/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh/*.cpp)
-  list(FILTER TETCAST_CORE_SOURCES EXCLUDE REGEX "io/image_io\\.cpp$")
-endif()
 add_library(tetcast_core STATIC ${TETCAST_CORE_SOURCES} ${BUILD_INFO_CPP})
 add_dependencies(tetcast_core tetcast_build_info)
 target_include_directories(tetcast_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${QHULL_INCLUDE})

@@ -137,8 +137,13 @@ TEST(MemoryEstimatePeak, EstimateIsNeverBelowTheLedgerPeakOrTheRssGrowth) {
     const double min_rss = rss_ratio.empty() ? 0 : *std::min_element(rss_ratio.begin(), rss_ratio.end());
     std::printf("%-13s %6zu %10.2f %10.2f %6zu %10.2f %10.2f\n", a.c_str(), frames[a].size(), min_ledger,
                 Median(ledger_ratio), rss_ratio.size(), min_rss, Median(rss_ratio));
+    // Read by the workflow's reliability table (analysis/reliability.py) from --gtest_output=json.
+    RecordProperty(a + "_frames", std::to_string(frames[a].size()));
     RecordProperty(a + "_estimate_over_ledger_min", std::to_string(min_ledger));
+    RecordProperty(a + "_estimate_over_ledger_median", std::to_string(Median(ledger_ratio)));
+    RecordProperty(a + "_rss_frames", std::to_string(rss_ratio.size()));
     RecordProperty(a + "_estimate_over_rss_min", std::to_string(min_rss));
+    RecordProperty(a + "_estimate_over_rss_median", std::to_string(rss_ratio.empty() ? 0.0 : Median(rss_ratio)));
   }
 #ifndef TETCAST_RSS_IS_THE_SANITIZERS
   // The comparison with the RSS must have happened somewhere, or it proves nothing: the 512 x 512

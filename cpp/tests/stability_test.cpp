@@ -11,6 +11,7 @@
 #include "render/frame/registry.h"
 #include "render_test_util.h"
 #include "scene/scene.h"
+#include "stability/crossing_bound.h"
 #include "stability/stability_cases.h"
 
 namespace tetcast {
@@ -29,62 +30,13 @@ const StabilityCase& CaseNamed(const std::string& name) {
   throw std::runtime_error("no stability case " + name);
 }
 
-// Whether the screen point (px, py) is within `m` of the closed triangle abc (any orientation,
-// degenerate ones included: then within `m` of its edges).
-bool NearTriangle(const Vec3& a, const Vec3& b, const Vec3& c, double px, double py, double m) {
-  auto cross = [&](const Vec3& u, const Vec3& v) { return (v.x - u.x) * (py - u.y) - (v.y - u.y) * (px - u.x); };
-  const double area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-  const double e0 = cross(a, b), e1 = cross(b, c), e2 = cross(c, a);
-  if (area > 0 && e0 >= 0 && e1 >= 0 && e2 >= 0) return true;
-  if (area < 0 && e0 <= 0 && e1 <= 0 && e2 <= 0) return true;
-  auto near_segment = [&](const Vec3& u, const Vec3& v) {
-    const double dx = v.x - u.x, dy = v.y - u.y, len2 = dx * dx + dy * dy;
-    const double t = len2 > 0 ? std::clamp(((px - u.x) * dx + (py - u.y) * dy) / len2, 0.0, 1.0) : 0.0;
-    const double qx = u.x + t * dx - px, qy = u.y + t * dy - py;
-    return qx * qx + qy * qy <= m * m;
-  };
-  return near_segment(a, b) || near_segment(b, c) || near_segment(c, a);
-}
-
-// The face crossings a walk that follows its ray can make. A ray's line meets a convex tet in one
-// segment, so the ray crosses each tet at most once, and only the tets whose projection (the union
-// of its four projected faces) holds its pixel, the integer screen point; summed over the tets,
-// that is the bound, reached by a frame where no ray terminates early. The projections are taken
-// closed, with 1e-3 pixel of margin: rays exactly through vertices and edges count for every tet
-// there, and the renderers' float screen coordinates are good to about 1e-5 pixel here. A walk
-// abandoned at the step bound may have gone anywhere before: it adds the bound.
-struct CrossingBound {
-  uint64_t along_rays = 0;  // sum over tets of the pixels their projections hold
-  long max_steps = 0;
-  uint64_t For(const StabilityResult& r) const { return along_rays + r.step_bounded * uint64_t(max_steps); }
-};
-
+// The face crossings the case's rays allow (stability/crossing_bound.h).
 CrossingBound CrossingBoundOf(const StabilityCase& c) {
   const Mesh mesh = MakeSynthMesh(c.mesh.substr(6));
   const Scene scene = SceneFromYaml(c.scene, c.name);
   const auto integrator = MakeIntegrator(scene.integrator, scene.tf, scene.source);
   const FrameInput frame = MakeFrameInput(scene, mesh, *integrator);
-  std::vector<Vec3> s(mesh.points.size());
-  for (std::size_t i = 0; i < s.size(); ++i) s[i] = frame.view.ToScreen(mesh.points[i]);
-  CrossingBound b;
-  b.max_steps = frame.max_steps_per_ray;
-  const double m = 1e-3;
-  for (const Tet& t : mesh.tets) {
-    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-    for (int k = 0; k < 4; ++k) {
-      const Vec3& p = s[t[k]];
-      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
-    }
-    const int cx0 = int(std::max(0.0, std::ceil(x0 - m))), cx1 = int(std::min(frame.view.width - 1.0, std::floor(x1 + m)));
-    const int cy0 = int(std::max(0.0, std::ceil(y0 - m))), cy1 = int(std::min(frame.view.height - 1.0, std::floor(y1 + m)));
-    for (int y = cy0; y <= cy1; ++y)
-      for (int x = cx0; x <= cx1; ++x) {
-        const Vec3 &a = s[t[0]], &bb = s[t[1]], &cc = s[t[2]], &d = s[t[3]];
-        b.along_rays += NearTriangle(bb, cc, d, x, y, m) || NearTriangle(a, cc, d, x, y, m) ||
-                        NearTriangle(a, bb, d, x, y, m) || NearTriangle(a, bb, cc, x, y, m);
-      }
-  }
-  return b;
+  return CrossingBoundOf(mesh, frame.view, frame.max_steps_per_ray);
 }
 
 class Stability : public ::testing::TestWithParam<std::string> {};
@@ -97,7 +49,7 @@ TEST_P(Stability, EveryCaseFinishesAndTheBenignOnesAgree) {
       SCOPED_TRACE(c.name + " / " + precision);
       const StabilityResult r = RunStabilityCase(c, GetParam(), {"precision=" + precision});
       ASSERT_TRUE(r.completed) << r.failure;
-      EXPECT_LE(r.face_crossings, bound.For(r))
+      EXPECT_LE(r.face_crossings, bound.For(r.step_bounded))
           << "more crossings than the rays' tets allow (" << bound.along_rays << " along the rays, "
           << r.step_bounded << " walks at the step bound of " << bound.max_steps << ")";
       if (c.must_agree) {

@@ -77,52 +77,16 @@ Mesh AnnulusMesh(int n_theta, int n_r, int n_z, double angle, double r0, double 
   return m;
 }
 
-// Delaunay tetrahedralization (Qhull) of the given points (x, y, z triples).
-Mesh DelaunayOf(const std::vector<double>& coords_in) {
-  std::vector<double> coords = coords_in;  // qhull may reorder its input
-  const int npts = static_cast<int>(coords.size() / 3);
-
-  Mesh m;
-  for (int i = 0; i < npts; ++i) {
-    const Vec3 p{coords[3 * i], coords[3 * i + 1], coords[3 * i + 2]};
-    m.points.push_back(p);
-    m.scalars.push_back(SmoothField(p * 3.0));
+// Delaunay tetrahedralization (Qhull) of the given points (x, y, z triples), scalars from the
+// smooth field.
+Mesh DelaunayOf(const std::vector<double>& coords) {
+  std::vector<Vec3> points;
+  std::vector<double> scalars;
+  for (std::size_t i = 0; i + 2 < coords.size(); i += 3) {
+    points.push_back({coords[i], coords[i + 1], coords[i + 2]});
+    scalars.push_back(SmoothField(points.back() * 3.0));
   }
-  qhT qh_storage;
-  qhT* qh = &qh_storage;
-  QHULL_LIB_CHECK
-  qh_zero(qh, stderr);
-  char options[] = "qhull d Qbb Qt Qz";
-  const int exitcode =
-      qh_new_qhull(qh, 3, npts, coords.data(), False, options, nullptr, stderr);
-  if (exitcode != 0) {
-    qh_freeqhull(qh, !qh_ALL);
-    int cur, tot;
-    qh_memfreeshort(qh, &cur, &tot);
-    throw std::runtime_error("qhull failed to tetrahedralize the random point cloud");
-  }
-  facetT* facet;
-  FORALLfacets {
-    if (facet->upperdelaunay) continue;
-    Tet t{};
-    int k = 0;
-    vertexT *vertex, **vertexp;
-    FOREACHvertex_(facet->vertices) {
-      if (k < 4) t[k] = static_cast<uint32_t>(qh_pointid(qh, vertex->point));
-      ++k;
-    }
-    if (k == 4) m.tets.push_back(t);
-  }
-  qh_freeqhull(qh, !qh_ALL);
-  int cur, tot;
-  qh_memfreeshort(qh, &cur, &tot);
-  // Qhull's triangulation can leave flat tets where points are cospherical; drop them.
-  std::vector<Tet> kept;
-  for (const Tet& t : m.tets)
-    if (!IsZeroVolume(m, t)) kept.push_back(t);
-  m.tets = kept;
-  ValidateAndOrient(m);
-  return m;
+  return DelaunayOfPoints(points, scalars);
 }
 
 // n random points in the unit cube plus its 8 corners (so the hull is the cube).
@@ -162,6 +126,53 @@ Mesh SliverMesh(int n, uint32_t seed) {
 int Res(const SynthOptions& o, int fallback) { return o.resolution > 0 ? o.resolution : fallback; }
 
 }  // namespace
+
+Mesh DelaunayOfPoints(const std::vector<Vec3>& points, const std::vector<double>& scalars, bool keep_flat,
+                      std::FILE* qhull_messages) {
+  Mesh m;
+  m.points = points;
+  m.scalars = scalars;
+  std::vector<double> coords;  // qhull may reorder its input
+  for (const Vec3& p : points) coords.insert(coords.end(), {p.x, p.y, p.z});
+  const int npts = static_cast<int>(points.size());
+  qhT qh_storage;
+  qhT* qh = &qh_storage;
+  QHULL_LIB_CHECK
+  qh_zero(qh, qhull_messages);
+  char options[] = "qhull d Qbb Qt Qz";
+  const int exitcode = npts < 5 ? 1 : qh_new_qhull(qh, 3, npts, coords.data(), False, options, nullptr,
+                                                    qhull_messages);
+  if (exitcode != 0) {
+    qh_freeqhull(qh, !qh_ALL);
+    int cur, tot;
+    qh_memfreeshort(qh, &cur, &tot);
+    throw std::runtime_error("qhull failed to tetrahedralize the " + std::to_string(npts) + " points");
+  }
+  facetT* facet;
+  FORALLfacets {
+    if (facet->upperdelaunay) continue;
+    Tet t{};
+    int k = 0;
+    vertexT *vertex, **vertexp;
+    FOREACHvertex_(facet->vertices) {
+      if (k < 4) t[k] = static_cast<uint32_t>(qh_pointid(qh, vertex->point));
+      ++k;
+    }
+    if (k == 4) m.tets.push_back(t);
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int cur, tot;
+  qh_memfreeshort(qh, &cur, &tot);
+  // Qhull's triangulation can leave flat tets where points are cospherical; drop them.
+  if (!keep_flat) {
+    std::vector<Tet> kept;
+    for (const Tet& t : m.tets)
+      if (!IsZeroVolume(m, t)) kept.push_back(t);
+    m.tets = kept;
+  }
+  ValidateAndOrient(m);
+  return m;
+}
 
 const std::vector<SynthInfo>& SynthMeshes() {
   static const std::vector<SynthInfo> list = {

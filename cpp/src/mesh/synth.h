@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -27,5 +28,13 @@ const std::vector<SynthInfo>& SynthMeshes();
 // "box?offset=1e6,0,0&scale=2" (p' = scale p + offset). Throws InputError naming the unknown mesh
 // or option.
 Mesh MakeSynthMesh(const std::string& spec, const SynthOptions& options = {});
+
+// The Delaunay tetrahedralization (Qhull) of `points` with one scalar each, validated and oriented.
+// The flat tets Qhull leaves where points are cospherical are dropped (leaving cracks, pairs of
+// coincident boundary faces, inside the mesh) unless `keep_flat`. Qhull's own diagnostics go to
+// `qhull_messages`. Throws std::runtime_error when Qhull cannot tetrahedralize the points (fewer
+// than five, or all coplanar), InputError when the result is not a valid mesh.
+Mesh DelaunayOfPoints(const std::vector<Vec3>& points, const std::vector<double>& scalars, bool keep_flat = false,
+                      std::FILE* qhull_messages = stderr);
 
 }  // namespace tetcast

@@ -314,6 +314,15 @@ void AddOverride(YAML::Node& root, const std::string& text) {
   chain.back()[keys.back()] = value;
 }
 
+// The --set overrides, applied after the file as one more layer.
+void ApplyOverrides(Scene& s, const std::vector<std::string>& overrides, const std::string& file,
+                    const std::string& scene_dir) {
+  if (overrides.empty()) return;
+  YAML::Node over(YAML::NodeType::Map);
+  for (const auto& o : overrides) AddOverride(over, o);
+  Apply(s, over, file + " (--set)", scene_dir, 0);
+}
+
 }  // namespace
 
 Scene LoadScene(const std::string& file_or_name, const std::string& scene_dir,
@@ -332,17 +341,14 @@ Scene LoadScene(const std::string& file_or_name, const std::string& scene_dir,
   Scene s;
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   Apply(s, root, p.string(), scene_dir, 0);
-  if (!overrides.empty()) {
-    YAML::Node over(YAML::NodeType::Map);
-    for (const auto& o : overrides) AddOverride(over, o);
-    Apply(s, over, p.string() + " (--set)", scene_dir, 0);
-  }
+  ApplyOverrides(s, overrides, p.string(), scene_dir);
   s.name = p.stem().string();
   s.source = p.string();
   return s;
 }
 
-Scene SceneFromYaml(const std::string& yaml, const std::string& name, const std::string& scene_dir) {
+Scene SceneFromYaml(const std::string& yaml, const std::string& name, const std::string& scene_dir,
+                    const std::vector<std::string>& overrides) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml);
@@ -351,7 +357,9 @@ Scene SceneFromYaml(const std::string& yaml, const std::string& name, const std:
   }
   Scene s;
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-  Apply(s, root, name, scene_dir.empty() ? DefaultSceneDir() : scene_dir, 0);
+  const std::string dir = scene_dir.empty() ? DefaultSceneDir() : scene_dir;
+  Apply(s, root, name, dir, 0);
+  ApplyOverrides(s, overrides, name, dir);
   s.name = name;
   s.source = name;
   return s;

@@ -69,9 +69,10 @@ struct Scene {
 Scene LoadScene(const std::string& file_or_name, const std::string& scene_dir,
                 const std::vector<std::string>& overrides = {});
 
-// A scene from YAML text (tests, generated sweeps); `name` stands in for the file in messages.
+// A scene from YAML text (tests, generated sweeps, the scene fuzz target); `name` stands in for
+// the file in messages; `overrides` as for LoadScene.
 Scene SceneFromYaml(const std::string& yaml, const std::string& name = "inline",
-                    const std::string& scene_dir = "");
+                    const std::string& scene_dir = "", const std::vector<std::string>& overrides = {});
 
 // The directory holding the scene files: $TETCAST_SCENE_DIR, else configs/scenes found from the
 // current directory or from the executable's location.
