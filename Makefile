@@ -40,12 +40,14 @@ WORKFLOW_CONFIGS := $(filter-out configs/datasets.yaml,$(wildcard configs/*.yaml
 say = @printf '\n==> [%s] %s\n' "$$(date +%T)" "$(1)"
 
 .PHONY: help reproduce test bootstrap build build-asan build-perfinject build-cachestudy test-cpp test-asan test-python \
-        test-workflow test-fuzz test-perf perf-check perf-baseline bench clean accuracy hex bootstrap-paper test-slurm
+        test-workflow test-fuzz fuzz-long test-perf perf-check perf-baseline bench clean accuracy hex bootstrap-paper \
+        test-slurm
 
 help:
 	@echo "make reproduce   install what is missing, build (Release), run the workflow ($(CONFIG))"
 	@echo "make test        build Release + ASan/UBSan, run C++ tests, pytest, workflow checks, fuzz"
 	@echo "parts: bootstrap build build-asan test-cpp test-asan test-python test-workflow test-fuzz clean"
+	@echo "make fuzz-long FUZZ_SECONDS=N   every fuzz target for N s, then results/tables/fuzz.{csv,md,tex}"
 
 bootstrap:
 	$(call say,bootstrap: Debian packages and the Python environment $(VENV)/)
@@ -160,7 +162,8 @@ peers: build bootstrap-peers
 	$(SNAKEMAKE) --configfile $(PEERS_CONFIG) --cores $(JOBS) results/tables/peers.csv
 
 # Lint, a dry run of every config and a real run of the CI config, each into an empty scratch results
-# directory (so that the whole job graph is checked, and results/ is left alone).
+# directory (so that the whole job graph is checked, and results/ is left alone); then the CI config
+# again, killed with SIGKILL at three moments and resumed (analysis/kill_resume.py), against that run.
 test-workflow:
 	$(call say,test-workflow: snakemake --lint)
 	$(SNAKEMAKE) --lint
@@ -181,12 +184,27 @@ test-workflow:
 	printf '\n==> [%s] test-workflow: a finished run has nothing left to do\n' "$$(date +%T)"; \
 	$(SNAKEMAKE) -n --configfile configs/ci.yaml --config results_dir="$$scratch/ci" --cores $(JOBS) 2>&1 \
 	  | grep -q "Nothing to be done" || { echo "test-workflow: a second run of configs/ci.yaml would redo jobs"; exit 1; }; \
+	printf '\n==> [%s] test-workflow: configs/ci.yaml killed with SIGKILL early, mid-Valgrind and during the tables, resumed each time\n' "$$(date +%T)"; \
+	$(PY) -m analysis.kill_resume --config configs/ci.yaml --clean "$$scratch/ci" --results "$$scratch/killed" \
+	  --cores $(JOBS) --snakemake $(SNAKEMAKE) --out "$$scratch/kill_resume.json"; \
 	rm -rf "$$scratch"
 
+# Every libFuzzer target of cpp/fuzz/ (the readers, the renderers against the reference, the scene
+# reader) from its committed seeds, a few seconds each, in the clang+ASan+UBSan build build-fuzz/.
 test-fuzz:
-	$(call say,test-fuzz: short fuzz run)
-	@if [[ -f scripts/fuzz.sh ]]; then FUZZ_SECONDS=10 bash scripts/fuzz.sh; \
-	else echo "test-fuzz: scripts/fuzz.sh does not exist yet; skipped"; fi
+	$(call say,test-fuzz: short fuzz run of every target)
+	FUZZ_SECONDS=8 bash scripts/fuzz.sh
+
+# The same for as long as asked (FUZZ_SECONDS per target, default 600), then the table
+# results/tables/fuzz.{csv,md,tex}: inputs executed, seconds, findings and coverage per target. The
+# table is written also when a target finds something; the step then fails.
+FUZZ_SECONDS ?= 600
+fuzz-long: bootstrap
+	$(call say,fuzz-long: every fuzz target for $(FUZZ_SECONDS) s, then results/tables/fuzz.{csv,md,tex})
+	@status=0; FUZZ_SECONDS=$(FUZZ_SECONDS) FUZZ_SUMMARY=build-fuzz/summary.tsv bash scripts/fuzz.sh || status=$$?; \
+	$(PY) -m analysis.fuzz_table --summary build-fuzz/summary.tsv --build build-fuzz \
+	  --config "make fuzz-long FUZZ_SECONDS=$(FUZZ_SECONDS)" --out results/tables/fuzz; \
+	exit $$status
 
 # The SLURM profile with real sbatch jobs: a single-node cluster on this machine runs a cut-down CI
 # config through profiles/slurm, and the results must equal a local run's (scripts/test-slurm.sh).
@@ -195,4 +213,4 @@ test-slurm: build
 	bash scripts/test-slurm.sh
 
 clean:
-	rm -rf $(BUILD) $(BUILD_ASAN) $(BUILD_CACHESTUDY)
+	rm -rf $(BUILD) $(BUILD_ASAN) $(BUILD_CACHESTUDY) build-fuzz

@@ -55,3 +55,10 @@ figures: [fig_7_1, fig_7_2, fig_8_1, fig_8_2, fig_8_3, fig_8_4, fig_8_5, fig_8_6
 # The paper (rules/paper.smk) into paper/build/tetcast.pdf; needs TeX Live (make bootstrap-paper).
 paper:
   build: true
+# How far the results can be trusted (rules/reliability.smk): every fuzz target for 10 s from its
+# seeds, configs/ci.yaml killed at three moments and resumed against a clean run of it (about two
+# runs of the CI config), and the memory estimate over the measured peak per renderer.
+reliability:
+  fuzz_seconds: 10
+  kill_config: configs/ci.yaml
+  memory: true

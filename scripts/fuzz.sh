@@ -2,8 +2,10 @@
 # Builds the libFuzzer targets (cpp/fuzz/*.cpp) with clang, ASan and UBSan in build-fuzz/, then
 # runs each for FUZZ_SECONDS seconds, one after the other, starting from the committed seeds.
 #
-#   scripts/fuzz.sh                 # every target, 20 s each (about 80 s plus the build)
+#   scripts/fuzz.sh                 # every target, 20 s each (about 2 minutes plus the build)
 #   FUZZ_SECONDS=120 scripts/fuzz.sh fuzz_vtk_legacy
+#   FUZZ_SUMMARY=out.tsv scripts/fuzz.sh   # also one line per target: target, inputs executed,
+#                                          # seconds, findings, coverage (libFuzzer's last cov:)
 #
 # Exits non-zero if any target finds a crash, leak, timeout or sanitizer report; the input is
 # kept in build-fuzz/findings/<target>-crash-*. Reproduce one with
@@ -38,6 +40,10 @@ else
 fi
 
 mkdir -p "$build/findings"
+summary="${FUZZ_SUMMARY:-}"
+if [ -n "$summary" ]; then
+  printf 'target\texecuted\tseconds\tfindings\tcoverage\tfeatures\n' >"$summary.partial"
+fi
 failed=()
 for t in "${targets[@]}"; do
   bin="$build/bin/$t"
@@ -49,18 +55,32 @@ for t in "${targets[@]}"; do
   [ -f "$root/cpp/fuzz/$t.dict" ] && dict=(-dict="$root/cpp/fuzz/$t.dict")
   echo "fuzz: $t for ${seconds}s (max_len $max_len, rss limit ${rss_mb} MB; log $build/$t.log)"
   # libFuzzer's periodic status lines (exec/s, coverage) go to the log; a summary is shown below.
-  if "$bin" "$work" "$seeds" "${dict[@]}" -max_total_time="$seconds" -max_len="$max_len" \
+  before=$(find "$build/findings" -name "$t-*" | wc -l)
+  start=$(date +%s%N)
+  status=0
+  "$bin" "$work" "$seeds" "${dict[@]}" -max_total_time="$seconds" -max_len="$max_len" \
       -rss_limit_mb="$rss_mb" -timeout=10 -print_final_stats=1 \
-      -artifact_prefix="$build/findings/$t-" >"$build/$t.log" 2>&1; then
+      -artifact_prefix="$build/findings/$t-" >"$build/$t.log" 2>&1 || status=$?
+  if [ -n "$summary" ]; then
+    elapsed=$(awk -v a="$start" -v b="$(date +%s%N)" 'BEGIN { printf "%.1f", (b - a) / 1e9 }')
+    executed=$(sed -n 's/^stat::number_of_executed_units: *//p' "$build/$t.log" | tail -1)
+    # The last status line's coverage (edges) and features; a run that crashed at once has none.
+    cov=$(grep -oE ' cov: [0-9]+' "$build/$t.log" | tail -1 | grep -oE '[0-9]+' || true)
+    ft=$(grep -oE ' ft: [0-9]+' "$build/$t.log" | tail -1 | grep -oE '[0-9]+' || true)
+    found=$(( $(find "$build/findings" -name "$t-*" | wc -l) - before ))
+    printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$t" "${executed:-}" "$elapsed" "$found" "${cov:-}" "${ft:-}" >>"$summary.partial"
+  fi
+  if [ "$status" -eq 0 ]; then
     grep -E "^stat::(number_of_executed_units|peak_rss_mb|new_units_added)" "$build/$t.log" | sed 's/^/  /' || true
     echo "  ok: $(find "$work" -type f | wc -l) inputs in $work"
   else
     failed+=("$t")
     echo "  FINDING in $t:"
-    grep -E "ERROR: |runtime error|SUMMARY|fuzz: reader broke|Test unit written" "$build/$t.log" | head -8 | sed 's/^/  /'
+    grep -E "ERROR: |runtime error|SUMMARY|fuzz: |FINDING|Test unit written" "$build/$t.log" | head -8 | sed 's/^/  /'
   fi
 done
 
+[ -n "$summary" ] && mv "$summary.partial" "$summary"
 if [ "${#failed[@]}" -gt 0 ]; then
   echo "fuzz: findings in: ${failed[*]} (inputs in $build/findings/)"
   exit 1

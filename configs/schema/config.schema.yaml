@@ -303,6 +303,28 @@ properties:
             set: {type: array, items: {type: string, pattern: "^[a-z_.]+=.+$"}, default: []}
             algorithms: {type: array, uniqueItems: true, items: {$ref: "#/$defs/algorithm"}}
         default: []
+  reliability:
+    description: >
+      stage "reliability" (analysis/reliability.py): a short fuzz run, a config killed and resumed
+      against a clean run, the memory estimate over the measured peak, into tables/reliability.{csv,md,tex};
+      every part left out leaves the stage out
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      fuzz_seconds:
+        description: seconds per libFuzzer target (scripts/fuzz.sh, a clang build in build-fuzz/); 0 leaves it out
+        type: integer
+        minimum: 0
+        default: 0
+      kill_config:
+        description: a workflow config to run clean and killed at several moments (analysis/kill_resume.py); empty leaves it out
+        type: string
+        default: ""
+      memory:
+        description: run the MemoryEstimatePeak test from the Release build (needs build/bin/tetcast_tests)
+        type: boolean
+        default: false
   stability:
     description: >
       stage "stability" (analysis/stability.py): `tetcast stability` once per precision, every
