@@ -188,8 +188,8 @@ std::optional<FuzzScene> GridScene(ByteReader& in, GridCells cells, bool& aligne
   g.scalars = Scalars(in, g.points);
   // Cells cut out: a closed cavity, a hole through the grid along an axis, or cells at random.
   const int ci = g.ni - 1, cj = g.nj - 1, ck = g.nk - 1;
-  std::vector<bool> keep(static_cast<std::size_t>(ci * cj * ck), true);
-  auto cell = [&](int i, int j, int k) { return keep[static_cast<std::size_t>(i + ci * (j + cj * k))]; };
+  std::vector<char> keep(static_cast<std::size_t>(ci * cj * ck), 1);
+  auto cell = [&](int i, int j, int k) -> char& { return keep[static_cast<std::size_t>(i + ci * (j + cj * k))]; };
   const int cut = in.Below(4);
   const int hole_axis = in.Below(3);
   for (int k = 0; k < ck; ++k)
@@ -200,13 +200,12 @@ std::optional<FuzzScene> GridScene(ByteReader& in, GridCells cells, bool& aligne
         if (cut == 1) drop = inner_i && inner_j && inner_k;
         if (cut == 2) drop = hole_axis == 0 ? inner_j && inner_k : hole_axis == 1 ? inner_i && inner_k : inner_i && inner_j;
         if (cut == 3) drop = in.Below(4) == 0;
-        if (drop) keep[static_cast<std::size_t>(i + ci * (j + cj * k))] = false;
+        if (drop) cell(i, j, k) = 0;
       }
   if (cut == 1) what += ", a cavity";
   if (cut == 2) what += std::string(", a hole along ") + "xyz"[hole_axis];
   if (cut == 3) what += ", cells cut at random";
-  if (std::none_of(keep.begin(), keep.end(), [](bool b) { return b; })) return std::nullopt;
-  const auto kept = [&](int i, int j, int k) { return cell(i, j, k); };
+  if (std::none_of(keep.begin(), keep.end(), [](char b) { return b != 0; })) return std::nullopt;
 
   FuzzScene s;
   try {
@@ -227,7 +226,7 @@ std::optional<FuzzScene> GridScene(ByteReader& in, GridCells cells, bool& aligne
       for (int k = 0; k < ck; ++k)
         for (int j = 0; j < cj; ++j)
           for (int i = 0; i < ci; ++i)
-            if (kept(i, j, k)) m.hexes.push_back(g.CellHex(i, j, k));
+            if (cell(i, j, k)) m.hexes.push_back(g.CellHex(i, j, k));
       s.mesh = std::move(m);
     }
     if (Folded(s.mesh, base)) return std::nullopt;
