@@ -47,6 +47,35 @@ TEST(Scene, UnknownKeyIsAnErrorNamingFileAndKey) {
   EXPECT_THROW(SceneFromYaml("transfer_function: {points: [[0.5, 2, 0, 0, 1]]}\n", "x.yaml"), InputError);
 }
 
+// What the scene fuzz target (cpp/fuzz/fuzz_scene_yaml.cpp) found the reader letting through: a
+// key that is a YAML list escaped as yaml-cpp's own exception, and .nan / .inf were accepted as a
+// background, a camera angle, a zoom or a scalar range. Each is now an InputError naming the key.
+TEST(Scene, NonScalarKeysAndNonFiniteNumbersAreErrorsNamingTheKey) {
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"? [a]\n: 1\n", "not a plain name"},
+      {"camera: {? [x] : 1}\n", "camera: has a key that is not a plain name"},
+      {"background: [.nan, 0, 0]\n", "background: must be a finite number"},
+      {"camera: {azimuth: .nan}\n", "camera.azimuth: must be a finite number"},
+      {"camera: {elevation: -.inf}\n", "camera.elevation: must be a finite number"},
+      {"camera: {zoom: .inf}\n", "camera.zoom: must be a finite number"},
+      {"camera: {center: [0, .inf, 0]}\n", "camera.center: must be a finite number"},
+      {"camera: {direction: [0, 0, .nan], up: [0, 1, 0]}\n", "camera.direction: must be a finite number"},
+      {"scalar_range: [-.inf, .inf]\n", "scalar_range: must be a finite number"},
+  };
+  for (const auto& [yaml, message] : bad) {
+    SCOPED_TRACE(yaml);
+    try {
+      SceneFromYaml(yaml, "fuzz.yaml");
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("fuzz.yaml"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
+  // The same through --set.
+  EXPECT_THROW(SceneFromYaml("", "fuzz.yaml", "", {"camera.azimuth=.nan"}), InputError);
+}
+
 TEST(Scene, PeerPresetMatchesTheAuthorsSetup) {
   const Scene s = LoadScene("peer-vfray", RepoSceneDir());
   EXPECT_EQ(s.camera.framing, Framing::kPeer);

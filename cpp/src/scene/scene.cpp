@@ -20,6 +20,8 @@ void CheckKeys(const YAML::Node& node, const std::set<std::string>& known, const
                const std::string& where) {
   if (!node.IsMap()) throw InputError(file, where, "must be a mapping");
   for (const auto& kv : node) {
+    // A YAML key can be a list or a mapping (`? [a, b]: 1`); a scene's keys are plain names.
+    if (!kv.first.IsScalar()) throw InputError(file, where, "has a key that is not a plain name");
     const std::string key = kv.first.as<std::string>();
     if (!known.count(key)) {
       std::string list;
@@ -39,9 +41,17 @@ T As(const YAML::Node& n, const std::string& file, const std::string& where) {
   }
 }
 
+// A number every renderer computes with: .nan and .inf are read by YAML as numbers, and would
+// make a view, a colour or a range of NaNs.
+double AsFinite(const YAML::Node& n, const std::string& file, const std::string& where) {
+  const double v = As<double>(n, file, where);
+  if (!std::isfinite(v)) throw InputError(file, where, "must be a finite number");
+  return v;
+}
+
 Vec3 AsVec3(const YAML::Node& n, const std::string& file, const std::string& where) {
   if (!n.IsSequence() || n.size() != 3) throw InputError(file, where, "must be a list of 3 numbers");
-  return {As<double>(n[0], file, where), As<double>(n[1], file, where), As<double>(n[2], file, where)};
+  return {AsFinite(n[0], file, where), AsFinite(n[1], file, where), AsFinite(n[2], file, where)};
 }
 
 template <typename E>
@@ -116,8 +126,8 @@ void ApplyCamera(Scene& s, const YAML::Node& n, const std::string& file) {
     c.direction = AsVec3(n["direction"], file, "camera.direction");
     c.up = AsVec3(n["up"], file, "camera.up");
   }
-  if (n["azimuth"]) c.azimuth = As<double>(n["azimuth"], file, "camera.azimuth"), c.explicit_vectors = false;
-  if (n["elevation"]) c.elevation = As<double>(n["elevation"], file, "camera.elevation"), c.explicit_vectors = false;
+  if (n["azimuth"]) c.azimuth = AsFinite(n["azimuth"], file, "camera.azimuth"), c.explicit_vectors = false;
+  if (n["elevation"]) c.elevation = AsFinite(n["elevation"], file, "camera.elevation"), c.explicit_vectors = false;
   if (n["framing"])
     c.framing = AsEnum<Framing>(n["framing"], {{"fit", Framing::kFit}, {"peer", Framing::kPeer}}, file,
                                 "camera.framing");
@@ -126,7 +136,7 @@ void ApplyCamera(Scene& s, const YAML::Node& n, const std::string& file) {
     c.has_center = true;
   }
   if (n["margin"]) c.margin = As<double>(n["margin"], file, "camera.margin");
-  if (n["zoom"]) c.zoom = As<double>(n["zoom"], file, "camera.zoom");
+  if (n["zoom"]) c.zoom = AsFinite(n["zoom"], file, "camera.zoom");
   if (!(c.zoom > 0)) throw InputError(file, "camera.zoom", "must be > 0");
   if (!(c.margin >= 0 && c.margin < 10)) throw InputError(file, "camera.margin", "must be in [0, 10)");
 }
@@ -192,7 +202,8 @@ void Apply(Scene& s, const YAML::Node& root, const std::string& file, const std:
       s.scalar_range.reset();
     } else {
       if (!r.IsSequence() || r.size() != 2) throw InputError(file, "scalar_range", "must be auto or [min, max]");
-      s.scalar_range = std::array<double, 2>{As<double>(r[0], file, "scalar_range"), As<double>(r[1], file, "scalar_range")};
+      s.scalar_range =
+          std::array<double, 2>{AsFinite(r[0], file, "scalar_range"), AsFinite(r[1], file, "scalar_range")};
       if (!((*s.scalar_range)[1] > (*s.scalar_range)[0]))
         throw InputError(file, "scalar_range", "max must exceed min");
     }

@@ -1,0 +1,2 @@
+background: [.nan, 0, 0]
+camera: {azimuth: .nan, zoom: .inf}
