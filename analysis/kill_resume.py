@@ -9,7 +9,10 @@ The moments, in order, each in a run resumed from the previous kill:
 * ``tables``: as soon as the first table appears under ``tables/``.
 
 The runs go in a session of their own, so that one ``killpg`` kills snakemake and all its jobs
-with it, as a power loss or the OOM killer of a batch system would. A moment the run finishes
+with it, as a power loss or the OOM killer of a batch system would. Before each restart the lock
+the killed snakemake left is removed (``snakemake --unlock``, the step snakemake's own message
+asks for: it cannot tell a killed run's lock from a live one's); the restart is then the same
+command. A moment the run finishes
 before is recorded as not reached (the test that uses this module fails on it: its kill would
 have tried nothing).
 
@@ -112,10 +115,14 @@ def run_until(cmd: Sequence[str], log: Path, when: Callable[[subprocess.Popen, f
 
 
 def kill_and_resume(cmd: Sequence[str], results: Path, clean: Path, log: Path, config: str,
-                    points: Sequence[str] = POINTS) -> KillResumeResult:
+                    points: Sequence[str] = POINTS, unlock: Sequence[str] | None = None) -> KillResumeResult:
+    """``unlock``: a command run before each restart (snakemake --unlock): the lock a killed
+    snakemake leaves cannot be told from a live run's, and the same command would refuse to start."""
     result = KillResumeResult(config=config)
-    for name in points:
+    for i, name in enumerate(points):
         point = KillPoint(name)
+        if i and unlock:
+            run_until(unlock, log, None)
         rc, killed_after = run_until(cmd, log, trigger(name, results))
         point.reached = killed_after is not None
         point.killed_after_s = None if killed_after is None else round(killed_after, 1)
@@ -124,6 +131,8 @@ def kill_and_resume(cmd: Sequence[str], results: Path, clean: Path, log: Path, c
             result.final_returncode = rc
             break
     if result.final_returncode is None:
+        if unlock:
+            run_until(unlock, log, None)
         result.final_returncode, _ = run_until(cmd, log, None)
     result.differences = compare_dirs(clean, results)
     result.equal = not result.differences
@@ -147,7 +156,9 @@ def main(argv: list[str] | None = None) -> int:
            "--cores", str(a.cores)]
     log = a.results.with_name(a.results.name + ".kill-resume.log")
     log.unlink(missing_ok=True)
-    r = kill_and_resume(cmd, a.results, a.clean, log, a.config, [p for p in a.points.split(",") if p])
+    unlock = [a.snakemake, "--unlock", "--configfile", a.config, "--config", f"results_dir={a.results}",
+              "--cores", str(a.cores)]
+    r = kill_and_resume(cmd, a.results, a.clean, log, a.config, [p for p in a.points.split(",") if p], unlock)
     for p in r.points:
         print(f"kill_resume: {p.name}: " + (f"killed after {p.killed_after_s} s" if p.reached else "not reached: the run finished first"))
     print(f"kill_resume: the last run exited with {r.final_returncode} (log {log})")

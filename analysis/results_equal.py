@@ -54,7 +54,9 @@ VOLATILE_TOKENS = frozenset(
     {"time", "times", "s", "ms", "us", "ns", "sec", "secs", "seconds", "rss", "papi", "date", "wall", "elapsed"}
 )
 VOLATILE_NAMES = frozenset(
-    {"time_s", "peak_rss_bytes", "git_commit", "git_dirty", "host", "host_name", "frame_cpu", "load_avg", "mhz_per_cpu"}
+    {"time_s", "peak_rss_bytes", "git_commit", "git_dirty", "host", "host_name", "frame_cpu", "load_avg", "mhz_per_cpu",
+     # ratios of measured times (the peers' and the performance table's frame-time ratios)
+     "ratio_median", "ratio_min", "ratio_max"}
 )
 # Tables whose numbers all derive from measured times.
 TIME_TABLES = frozenset({"table_7_3", "table_7_5", "evf_vs_teste_time", "time"})
@@ -173,6 +175,11 @@ def _compare_csv(rel: str, a: Path, b: Path, roots: tuple[str, str]) -> Iterator
                 continue
             if tolerant and _is_number(x) and _is_number(y) and close(float(x.replace(",", "")), float(y.replace(",", ""))):
                 continue
+            # A percentage of the difference between two layout-dependent counts (EVF-Ray against
+            # Teste): the counts are compared within the tolerance; their small difference, and so
+            # its percentage, can change sign between two honest runs.
+            if tolerant and col.endswith("_pct") and _is_number(x) and _is_number(y):
+                continue
             if x != y:
                 yield f"{rel}:{i}: column {col!r}: {x!r} != {y!r}"
 
@@ -184,8 +191,10 @@ def _png_size(path: Path) -> tuple[int, int] | None:
     return struct.unpack(">II", head[16:24])
 
 
-def _drop_volatile_columns(text: str) -> str:
-    """A Markdown table without its volatile columns (named by its first ``|`` row); other text as is."""
+def _drop_volatile_columns(text: str, names: list[str] | None = None) -> str:
+    """A Markdown table without its volatile columns (named by its first ``|`` row, or by ``names``,
+    the CSV's machine names, where the Markdown header is in words and has as many columns); other
+    text as is."""
     keep: list[bool] | None = None
     out = []
     for line in text.splitlines():
@@ -195,7 +204,7 @@ def _drop_volatile_columns(text: str) -> str:
             continue
         cells = [c.strip() for c in line.strip().strip("|").split(" | ")]
         if keep is None:
-            keep = [not volatile(c) for c in cells]
+            keep = [not volatile(c) for c in (names if names and len(names) == len(cells) else cells)]
         out.append(" | ".join(c for c, k in zip(cells, keep) if k) if len(cells) == len(keep) else line)
     return "\n".join(out)
 
@@ -203,11 +212,13 @@ def _drop_volatile_columns(text: str) -> str:
 def _compare_text(rel: str, a: Path, b: Path, roots: tuple[str, str]) -> Iterator[str]:
     sibling = a.with_suffix(".csv")
     numbers = _table_name(rel) in TIME_TABLES | QUOTING_TABLES or layout_dependent(rel)
+    names = None
     if sibling.is_file():
         rows = _csv_rows(sibling)
         numbers = numbers or bool(rows and any(volatile(c) for c in rows[0]))
-    ta = _mask_text(_drop_volatile_columns(a.read_text(encoding="utf-8")), roots[0], numbers)
-    tb = _mask_text(_drop_volatile_columns(b.read_text(encoding="utf-8")), roots[1], numbers)
+        names = rows[0] if rows else None
+    ta = _mask_text(_drop_volatile_columns(a.read_text(encoding="utf-8"), names), roots[0], numbers)
+    tb = _mask_text(_drop_volatile_columns(b.read_text(encoding="utf-8"), names), roots[1], numbers)
     if _table_name(rel) in QUOTING_TABLES:
         ta, tb = _VERDICT.sub("<verdict>", ta), _VERDICT.sub("<verdict>", tb)
     ta, tb = ta.splitlines(), tb.splitlines()

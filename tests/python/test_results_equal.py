@@ -163,3 +163,22 @@ def test_the_miss_rate_table_is_compared_within_the_layout_tolerance(tmp_path):
     assert compare_dirs(a, b) == []
     (b / "tables" / "miss_rates.csv").write_text("algorithm,d1mr\nvfray,20000\n")
     assert compare_dirs(a, b)
+
+
+def test_words_headers_time_ratios_and_layout_percentages_are_not_differences(tmp_path: Path) -> None:
+    """What a killed and resumed run (analysis/kill_resume.py) differs in from a clean one without
+    a different result: the uncommitted-changes column of a Markdown table whose header is in words
+    (its CSV names it git_dirty), the peers' ratios of frame times, and the percentage of the
+    small difference between two layout-dependent Callgrind counts."""
+    from analysis.results_equal import compare_dirs
+
+    for side, dirty, ratio, pct in (("a", "false", "11.9", "-271.43"), ("b", "true", "10.1", "59.27")):
+        t = tmp_path / side / "tables"
+        t.mkdir(parents=True)
+        (t / "peers.csv").write_text(f"dataset,ratio_median,git_dirty\nsynth,{ratio},{dirty}\n")
+        (t / "peers.md").write_text(f"| dataset | ratio (median) | uncommitted changes |\n|---|---|---|\n"
+                                    f"| synth | {ratio} | {dirty} |\n")
+        (t / "evf_vs_teste.csv").write_text(f"quantity,evfray,teste,difference_pct\nD1mr,1000,1100,{pct}\n")
+    assert compare_dirs(tmp_path / "a", tmp_path / "b") == []
+    (tmp_path / "b" / "tables" / "evf_vs_teste.csv").write_text("quantity,evfray,teste,difference_pct\nD1mr,1000,2100,59.27\n")
+    assert any("teste" in d for d in compare_dirs(tmp_path / "a", tmp_path / "b"))
