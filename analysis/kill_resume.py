@@ -148,15 +148,21 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--snakemake", default=str(Path(sys.executable).with_name("snakemake")))
     ap.add_argument("--points", default=",".join(POINTS), help=f"comma-separated, in order (default {','.join(POINTS)})")
     ap.add_argument("--out", type=Path, help="JSON record of the kill points and the comparison")
+    ap.add_argument("--directory", type=Path,
+                    help="snakemake's working directory (its .snakemake/ and locks) for the runs; default the "
+                         "current one. A run nested in a workflow job gives its own, so that --unlock leaves the "
+                         "outer run's lock alone")
     a = ap.parse_args(argv)
     if a.results.exists() and any(a.results.iterdir()):
         ap.error(f"--results {a.results} must be empty or absent: the comparison needs a fresh run")
     a.results.mkdir(parents=True, exist_ok=True)
-    cmd = [a.snakemake, "--quiet", "rules", "--configfile", a.config, "--config", f"results_dir={a.results}",
-           "--cores", str(a.cores)]
+    where = ["--snakefile", str(Path(__file__).resolve().parent.parent / "Snakefile"), "--directory",
+             str(a.directory)] if a.directory else []
+    cmd = [a.snakemake, *where, "--quiet", "rules", "--configfile", a.config, "--config",
+           f"results_dir={a.results}", "--cores", str(a.cores)]
     log = a.results.with_name(a.results.name + ".kill-resume.log")
     log.unlink(missing_ok=True)
-    unlock = [a.snakemake, "--unlock", "--configfile", a.config, "--config", f"results_dir={a.results}",
+    unlock = [a.snakemake, *where, "--unlock", "--configfile", a.config, "--config", f"results_dir={a.results}",
               "--cores", str(a.cores)]
     r = kill_and_resume(cmd, a.results, a.clean, log, a.config, [p for p in a.points.split(",") if p], unlock)
     for p in r.points:

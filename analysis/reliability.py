@@ -185,14 +185,21 @@ def kill_job(repo: str, config: str, cores: int, output: str, log: str) -> None:
     """A clean run of ``config`` and a killed and resumed one, in a scratch directory."""
     snakemake = str(Path(sys.executable).with_name("snakemake"))
     scratch = Path(tempfile.mkdtemp(prefix="tetcast-kill-resume."))
+    # The nested runs keep their .snakemake/ (metadata, locks) in a working directory of their own:
+    # the unlock before each restart must not remove this workflow's own lock.
+    work = scratch / "work"
+    work.mkdir()
+    config = str(Path(repo, config).resolve())
     try:
         with open(log, "w", encoding="utf-8") as f:
             clean = scratch / "clean"
-            subprocess.run([snakemake, "--quiet", "rules", "--configfile", config, "--config", f"results_dir={clean}",
-                            "--cores", str(cores)], cwd=repo, stdout=f, stderr=subprocess.STDOUT, check=True)
+            subprocess.run([snakemake, "--snakefile", str(Path(repo, "Snakefile")), "--directory", str(work), "--quiet",
+                            "rules", "--configfile", config, "--config", f"results_dir={clean}", "--cores", str(cores)],
+                           cwd=repo, stdout=f, stderr=subprocess.STDOUT, check=True)
             subprocess.run([sys.executable, "-m", "analysis.kill_resume", "--config", config, "--clean", str(clean),
-                            "--results", str(scratch / "killed"), "--cores", str(cores), "--out",
-                            str(Path(output).resolve())], cwd=repo, stdout=f, stderr=subprocess.STDOUT, check=False)
+                            "--results", str(scratch / "killed"), "--cores", str(cores), "--directory", str(work),
+                            "--snakemake", snakemake, "--out", str(Path(output).resolve())],
+                           cwd=repo, stdout=f, stderr=subprocess.STDOUT, check=False)
         if not Path(output).is_file():
             raise RuntimeError(f"analysis.kill_resume wrote no record (see {log})")
     finally:

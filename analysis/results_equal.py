@@ -65,6 +65,14 @@ TIME_TABLES = frozenset({"table_7_3", "table_7_5", "evf_vs_teste_time", "time"})
 QUOTING_TABLES = frozenset({"claims"})
 # The verdict words of the claims table, masked there (see the module's docstring).
 _VERDICT = re.compile(r"\b(holds partly|holds|fails)\b")
+# The evidence's account of the rows beside its verdict ("N rows outside the range, direction holds
+# everywhere" for a claim that holds partly, "N rows on the other side of 100%" for one that fails):
+# it follows the verdict, and is masked with it.
+_VERDICT_ROWS = re.compile(r"rows (outside the range, direction \S+ everywhere|on the other side of [#\d.]+%)")
+
+
+def _mask_verdicts(text: str) -> str:
+    return _VERDICT.sub("<verdict>", _VERDICT_ROWS.sub("rows <beside the verdict>", text))
 
 # Files whose numbers come from Callgrind's cache simulation (see the module's docstring).
 LAYOUT_DEPENDENT = (
@@ -170,7 +178,8 @@ def _compare_csv(rel: str, a: Path, b: Path, roots: tuple[str, str]) -> Iterator
             if _table_name(rel) in QUOTING_TABLES:
                 if col == "verdict":
                     continue
-                x, y = _NUMBER.sub("#", x), _NUMBER.sub("#", y)
+                x, y = _VERDICT_ROWS.sub("rows <beside the verdict>", _NUMBER.sub("#", x)), \
+                    _VERDICT_ROWS.sub("rows <beside the verdict>", _NUMBER.sub("#", y))
             if time_table and _is_number(x) and _is_number(y):
                 continue
             if tolerant and _is_number(x) and _is_number(y) and close(float(x.replace(",", "")), float(y.replace(",", ""))):
@@ -220,7 +229,7 @@ def _compare_text(rel: str, a: Path, b: Path, roots: tuple[str, str]) -> Iterato
     ta = _mask_text(_drop_volatile_columns(a.read_text(encoding="utf-8"), names), roots[0], numbers)
     tb = _mask_text(_drop_volatile_columns(b.read_text(encoding="utf-8"), names), roots[1], numbers)
     if _table_name(rel) in QUOTING_TABLES:
-        ta, tb = _VERDICT.sub("<verdict>", ta), _VERDICT.sub("<verdict>", tb)
+        ta, tb = _mask_verdicts(ta), _mask_verdicts(tb)
     ta, tb = ta.splitlines(), tb.splitlines()
     if ta != tb:
         for n, (x, y) in enumerate(zip(ta, tb), start=1):

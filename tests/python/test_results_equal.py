@@ -182,3 +182,14 @@ def test_words_headers_time_ratios_and_layout_percentages_are_not_differences(tm
     assert compare_dirs(tmp_path / "a", tmp_path / "b") == []
     (tmp_path / "b" / "tables" / "evf_vs_teste.csv").write_text("quantity,evfray,teste,difference_pct\nD1mr,1000,2100,59.27\n")
     assert any("teste" in d for d in compare_dirs(tmp_path / "a", tmp_path / "b"))
+
+
+def test_the_claims_evidence_beside_a_verdict_is_masked_with_it(tmp_path: Path) -> None:
+    from analysis.results_equal import compare_dirs
+
+    for side, tail in (("a", "2 rows outside the range, direction holds everywhere"),
+                       ("b", "1 rows on the other side of 100%")):
+        t = tmp_path / side / "tables"
+        t.mkdir(parents=True)
+        (t / "claims.csv").write_text(f"claim,verdict,evidence\n1,holds,\"VF-Ray time as % of EVF-Ray: 93% over 6 rows; {tail}\"\n")
+    assert compare_dirs(tmp_path / "a", tmp_path / "b") == []
