@@ -74,6 +74,12 @@ TEST(Scene, NonScalarKeysAndNonFiniteNumbersAreErrorsNamingTheKey) {
   }
   // The same through --set.
   EXPECT_THROW(SceneFromYaml("", "fuzz.yaml", "", {"camera.azimuth=.nan"}), InputError);
+  // A zero up vector: the view would be NaNs (the fuzz target's finding); MakeView refuses it.
+  const Scene zero_up = SceneFromYaml("camera: {direction: [1, 0, 21], up: [0, 0, 0]}\n", "fuzz.yaml");
+  Bounds b;
+  b.Extend({0, 0, 0});
+  b.Extend({1, 1, 1});
+  EXPECT_THROW(MakeView(zero_up.camera, b, 8, 8, "fuzz.yaml"), InputError);
 }
 
 TEST(Scene, PeerPresetMatchesTheAuthorsSetup) {

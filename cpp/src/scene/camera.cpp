@@ -26,7 +26,8 @@ View MakeView(const CameraSpec& cam, const Bounds& bounds, int width, int height
   v.height = height;
   v.forward = Normalize(dir);
   const Vec3 right = Cross(v.forward, up);
-  if (Length(right) < 1e-12 * Length(up))
+  // A zero up makes `right` zero too, and the relative test alone (0 < 0) would let it through.
+  if (Length(up) == 0 || Length(right) < 1e-12 * Length(up))
     throw InputError(context, "camera", "view-up vector is zero or parallel to the view direction");
   v.right = Normalize(right);
   v.down = Cross(v.forward, v.right);  // = -(true up): completes a right-handed screen frame
