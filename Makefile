@@ -47,8 +47,8 @@ say = @printf '\n==> [%s] %s\n' "$$(date +%T)" "$(1)"
 help:
 	@echo "make reproduce   install what is missing, build (Release), run the workflow ($(CONFIG))"
 	@echo "make test        build Release + ASan/UBSan, run C++ tests, pytest, workflow checks, fuzz"
-        test-workflow test-fuzz fuzz-long test-perf perf-check perf-baseline bench clean accuracy hex bootstrap-paper \
-        test-slurm python
+	@echo "parts: bootstrap build python build-asan test-cpp test-asan test-python test-workflow test-fuzz clean"
+	@echo "make fuzz-long FUZZ_SECONDS=N   every fuzz target for N s, then results/tables/fuzz.{csv,md,tex}"
 
 bootstrap:
 	$(call say,bootstrap: Debian packages and the Python environment $(VENV)/)
