@@ -55,13 +55,15 @@ def subplots(nrows: int = 1, ncols: int = 1, figsize: tuple[float, float] = (6, 
     return fig, fig.subplots(nrows, ncols, squeeze=squeeze)
 
 
-def save(fig: Figure, stem: str | os.PathLike[str]) -> list[str]:
-    """Writes <stem>.pdf and <stem>.png atomically."""
+def save(fig: Figure, stem: str | os.PathLike[str], tight: bool = True) -> list[str]:
+    """Writes <stem>.pdf and <stem>.png atomically. ``tight`` crops to what is drawn; without it the
+    page is the figure's own size, so that a figure of measured times (whose tick labels change
+    width from run to run) keeps its pixel size (analysis/results_equal.py compares it)."""
     out = []
     for ext in ("pdf", "png"):
         path = f"{stem}.{ext}"
         with atomic.atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=150, bbox_inches="tight")
+            fig.savefig(tmp, dpi=150, bbox_inches="tight" if tight else None)
         out.append(path)
     return out
 

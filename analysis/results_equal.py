@@ -59,7 +59,9 @@ VOLATILE_NAMES = frozenset(
      "ratio_median", "ratio_min", "ratio_max"}
 )
 # Tables whose numbers all derive from measured times.
-TIME_TABLES = frozenset({"table_7_3", "table_7_5", "evf_vs_teste_time", "time"})
+TIME_TABLES = frozenset({"table_7_3", "table_7_5", "evf_vs_teste_time", "time",
+                         # the scaling stage's exponents, fitted to frame times
+                         "scaling_fits"})
 # Tables whose text cells quote measured numbers (the claims' evidence): their numbers are masked,
 # the rest (statements, verdicts) compared.
 QUOTING_TABLES = frozenset({"claims"})

@@ -62,4 +62,5 @@ def draw(p: ScalingSettings, df: pd.DataFrame, base_of: Mapping[str, str], stem:
             if j == 0:
                 ax.set_ylabel(unit, fontsize=8)
     figures._legend_above(fig, [a for row in axes for a in row])
-    return figures.save(fig, stem)
+    # Constrained layout keeps every label inside the page, so it need not be cropped to them.
+    return figures.save(fig, stem, tight=False)

@@ -193,3 +193,16 @@ def test_the_claims_evidence_beside_a_verdict_is_masked_with_it(tmp_path: Path) 
         t.mkdir(parents=True)
         (t / "claims.csv").write_text(f"claim,verdict,evidence\n1,holds,\"VF-Ray time as % of EVF-Ray: 93% over 6 rows; {tail}\"\n")
     assert compare_dirs(tmp_path / "a", tmp_path / "b") == []
+
+
+def test_the_scaling_fits_compare_their_layout_not_their_fitted_exponents(tmp_path):
+    a, b = tmp_path / "a", tmp_path / "b"
+    for root, k in ((a, "0.926"), (b, "0.918")):
+        (root / "tables").mkdir(parents=True)
+        (root / "tables" / "scaling_fits.csv").write_text(
+            f"algorithm,against,dataset,time,points,exponent,missing_reason\nevfray-fast,pixels,synth-delaunay,frame_cpu_s,3,{k},\n")
+    assert compare_dirs(a, b) == []
+    (b / "tables" / "scaling_fits.csv").write_text(
+        "algorithm,against,dataset,time,points,exponent,missing_reason\nevfray,pixels,synth-delaunay,frame_cpu_s,3,0.9,\n")
+    (diff,) = compare_dirs(a, b)
+    assert "'algorithm'" in diff
