@@ -70,11 +70,14 @@ _VERDICT = re.compile(r"\b(holds partly|holds|fails)\b")
 # The evidence's account of the rows beside its verdict ("N rows outside the range, direction holds
 # everywhere" for a claim that holds partly, "N rows on the other side of 100%" for one that fails):
 # it follows the verdict, and is masked with it.
-_VERDICT_ROWS = re.compile(r"rows (outside the range, direction \S+ everywhere|on the other side of [#\d.]+%)")
+# A claim that holds has no such account, so the clause is removed with the "; " before it (a
+# verdict that changes between two runs adds or drops it).
+_VERDICT_ROWS = re.compile(
+    r"(?:;\s*)?[#\d,]+ rows (outside the range, direction \S+ everywhere|on the other side of [#\d.]+%)")
 
 
 def _mask_verdicts(text: str) -> str:
-    return _VERDICT.sub("<verdict>", _VERDICT_ROWS.sub("rows <beside the verdict>", text))
+    return _VERDICT.sub("<verdict>", _VERDICT_ROWS.sub("", text))
 
 # Files whose numbers come from Callgrind's cache simulation (see the module's docstring).
 LAYOUT_DEPENDENT = (
@@ -180,8 +183,7 @@ def _compare_csv(rel: str, a: Path, b: Path, roots: tuple[str, str]) -> Iterator
             if _table_name(rel) in QUOTING_TABLES:
                 if col == "verdict":
                     continue
-                x, y = _VERDICT_ROWS.sub("rows <beside the verdict>", _NUMBER.sub("#", x)), \
-                    _VERDICT_ROWS.sub("rows <beside the verdict>", _NUMBER.sub("#", y))
+                x, y = _VERDICT_ROWS.sub("", _NUMBER.sub("#", x)), _VERDICT_ROWS.sub("", _NUMBER.sub("#", y))
             if time_table and _is_number(x) and _is_number(y):
                 continue
             if tolerant and _is_number(x) and _is_number(y) and close(float(x.replace(",", "")), float(y.replace(",", ""))):

@@ -206,3 +206,16 @@ def test_the_scaling_fits_compare_their_layout_not_their_fitted_exponents(tmp_pa
         "algorithm,against,dataset,time,points,exponent,missing_reason\nevfray,pixels,synth-delaunay,frame_cpu_s,3,0.9,\n")
     (diff,) = compare_dirs(a, b)
     assert "'algorithm'" in diff
+
+
+def test_a_claim_whose_verdict_changes_between_runs_is_equal_with_or_without_its_rows_account(tmp_path):
+    a, b = tmp_path / "a", tmp_path / "b"
+    evidence = {a: "VF-Ray time as % of EVF-Ray: 91% over 4 rows; claimed 80%",
+                b: "VF-Ray time as % of EVF-Ray: 71% over 4 rows; claimed 80%; 3 rows outside the range, direction holds everywhere"}
+    for root in (a, b):
+        (root / "tables").mkdir(parents=True)
+        (root / "tables" / "claims.csv").write_text(f'claim,statement,verdict,evidence\n20,VF-Ray is faster,holds,"{evidence[root]}"\n')
+        (root / "tables" / "claims.md").write_text(f"| 20 | VF-Ray is faster | holds | {evidence[root]} |\n")
+    assert compare_dirs(a, b) == []
+    (b / "tables" / "claims.csv").write_text('claim,statement,verdict,evidence\n20,VF-Ray is slower,holds,"x"\n')
+    assert any("claims.csv" in d for d in compare_dirs(a, b))
