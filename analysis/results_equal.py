@@ -24,7 +24,7 @@ What "equal" means, file by file (paths relative to each results directory):
 * ``figures/**``: present in both, and PNGs of the same pixel size (a figure may plot times, so its
   numbers are checked through the tables instead);
 * Callgrind's results (`LAYOUT_DEPENDENT`: ``valgrind/**``, the cache tables 8.1 to 8.3, EVF-Ray
-  against Teste and the miss-rate table): numbers equal within 5% or 256 (whichever is larger), text equal, raw
+  against Teste, the miss-rate table, and the scaling stage's Callgrind runs and table): numbers equal within 5% or 256 (whichever is larger), text equal, raw
   ``.callgrind.gz`` files only present. The simulated caches see the program's addresses, and the
   stack and heap of a process start elsewhere when its environment differs (a SLURM job has other
   variables than a local job), so miss counts move by a few percent between runs while the
@@ -83,6 +83,9 @@ def _mask_verdicts(text: str) -> str:
 LAYOUT_DEPENDENT = (
     re.compile(r"^valgrind/"),
     re.compile(r"^tables/(table_8_[0-9]+|evf_vs_teste|miss_rates)\.[a-z]+$"),
+    # the scaling stage's Callgrind runs and its table, which carries their misses a step
+    re.compile(r"^scaling/callgrind/"),
+    re.compile(r"^tables/scaling\.[a-z]+$"),
 )
 LAYOUT_RELATIVE = 0.05
 LAYOUT_ABSOLUTE = 256

@@ -56,7 +56,8 @@ default-resources:
 #   Valgrind jobs: simulation is 50 to 100 times slower than native and needs several times the
 #   memory of the native run.
 set-resources:
-  # stage prepare (rules/prepare.smk): spx2 is built by refining spx twice (827K tets)
+  # stage prepare (rules/prepare.smk): spx2 is built by refining spx twice (827K tets); spx4, four
+  # times (53 million tets, 3.3 GB to build)
   verify_dataset:
     runtime: 10
     mem_mb: 1000
@@ -116,6 +117,30 @@ set-resources:
   cluster_frames:
     runtime: 240
     mem_mb: 12000
+    slurm_extra: "'--exclusive'"
+  # the scaling stage (rules/scaling.smk): each frame is a timing job; the largest (53 million tets,
+  # 16,384 pixels a side) need the stage's 16 GiB memory limit and the mesh beside it
+  scaling_frame:
+    runtime: 240
+    mem_mb: 24000
+    slurm_extra: "'--exclusive'"
+  scaling_callgrind:
+    runtime: 720
+    mem_mb: 16000
+  # the reliability stage (rules/reliability.smk): the short fuzz run builds and runs the fuzz
+  # targets, the kill test runs a whole config twice, the memory test measures resident memory
+  # (a timing job): each takes a node
+  reliability_fuzz:
+    runtime: 60
+    mem_mb: 8000
+    slurm_extra: "'--exclusive'"
+  reliability_kill:
+    runtime: 90
+    mem_mb: 8000
+    slurm_extra: "'--exclusive'"
+  reliability_memory:
+    runtime: 60
+    mem_mb: 8000
     slurm_extra: "'--exclusive'"
   # the peers (rules/peers.smk): each timing job runs every peer and renderer round after round,
   # a timing job; the builds compile small programs; the reference frames take every core
