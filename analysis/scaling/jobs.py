@@ -33,11 +33,12 @@ def callgrind_path(results: str, mesh: str, algorithm: str, size: int) -> str:
     return os.path.join(results, "scaling", "callgrind", mesh, f"{algorithm}-{size}.json")
 
 
-def render_command(tetcast: str, p: ScalingSettings, mesh: str, algorithm: str, size: int, metrics: str) -> list[str]:
+def render_command(tetcast: str, p: ScalingSettings, mesh: str, algorithm: str, size: int, metrics: str,
+                   threads: int | None = None) -> list[str]:
     """No image is written: at 16,384 pixels a side its PNG is a gigabyte, and the stage measures
-    time and memory, which writing it does not enter."""
+    time and memory, which writing it does not enter. ``threads``: the stage's unless given."""
     cmd = [tetcast, "render", "--mesh", mesh, "--algorithm", algorithm, "--size", str(size),
-           "--threads", str(p.threads), "--scene", p.scene, "--quiet", "--metrics", metrics]  # fmt: skip
+           "--threads", str(threads or p.threads), "--scene", p.scene, "--quiet", "--metrics", metrics]  # fmt: skip
     return cmd + (["--memory-limit", p.memory_limit] if p.memory_limit else [])
 
 
@@ -68,8 +69,7 @@ def callgrind_job(tetcast: str, p: ScalingSettings, mesh_file: str, mesh: str, a
     with tempfile.TemporaryDirectory(prefix="tetcast-scaling-") as tmp:
         cg, metrics = os.path.join(tmp, "callgrind.out"), os.path.join(tmp, "metrics.json")
         cmd = ["valgrind", "--tool=callgrind", "--cache-sim=yes", "--collect-atstart=no",
-               f"--callgrind-out-file={cg}", *render_command(tetcast, p, mesh_file, algorithm, size, metrics)]
-        cmd[cmd.index("--threads") + 1] = "1"
+               f"--callgrind-out-file={cg}", *render_command(tetcast, p, mesh_file, algorithm, size, metrics, threads=1)]
         proc = subprocess.run(cmd, capture_output=True, text=True)
         Path(log).parent.mkdir(parents=True, exist_ok=True)
         Path(log).write_text(" ".join(cmd) + "\n" + proc.stdout + proc.stderr, encoding="utf-8")

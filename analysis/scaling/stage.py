@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+from pathlib import Path
 from typing import Any
 
 from analysis.registry import DatasetError
@@ -70,7 +71,7 @@ def callgrind_job(ctx: Context, p: ScalingSettings, wildcards: Any, inputs: Any,
 def table_job(ctx: Context, p: ScalingSettings, inputs: Any, output: Any, log: Any) -> None:
     tets_of = {}
     for f in inputs.info:
-        info = json.loads(open(f, encoding="utf-8").read())
+        info = json.loads(Path(f).read_text(encoding="utf-8"))
         tets_of[os.path.basename(f)[: -len(".info.json")]] = int(info.get("tets", 0)) or None
     frames = frame_inputs(ctx, p)
     df = table.build_table(p, p.cases(set(ctx.plan.available)), frames, list(inputs.callgrind), tets_of)
