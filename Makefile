@@ -96,8 +96,19 @@ hex: build
 	$(call say,hex: analysis/hex_compare.py into results/)
 	$(PY) -m analysis.hex_compare --tetcast $(BUILD)/bin/tetcast --data-dir $(DATA_DIR) --size 512
 
+# test-slurm mostly waits (each SLURM job's start-up and Snakemake's status polls), so it runs beside
+# the fuzz run and the perf gate, which keep both cores busy; its output goes to a log shown after.
 test: build python build-asan build-perfinject build-cachestudy
-	$(MAKE) --no-print-directory test-cpp test-asan test-python test-workflow test-fuzz test-perf test-slurm
+	$(MAKE) --no-print-directory test-cpp test-asan test-python test-workflow
+	@log=$$(mktemp /tmp/tetcast-test-slurm.XXXXXX); \
+	printf '\n==> [%s] test-slurm: started beside test-fuzz and test-perf (its output: %s, shown when it ends)\n' \
+	  "$$(date +%T)" "$$log"; \
+	bash scripts/test-slurm.sh >"$$log" 2>&1 & slurm_pid=$$!; \
+	status=0; $(MAKE) --no-print-directory test-fuzz test-perf || status=$$?; \
+	slurm_status=0; wait $$slurm_pid || slurm_status=$$?; \
+	printf '\n==> [%s] test-slurm: ended (exit %s); its output:\n' "$$(date +%T)" "$$slurm_status"; \
+	cat "$$log"; rm -f "$$log"; \
+	if [ $$status -ne 0 ] || [ $$slurm_status -ne 0 ]; then echo "test: a check failed (see above)"; exit 1; fi
 	@echo "test: every check passed"
 
 test-cpp:
