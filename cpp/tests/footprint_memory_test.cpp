@@ -57,8 +57,8 @@ TEST(FootprintMemory, RunCompositorKeepsFirstRunsAndOrdersLaterOnesAcrossTiles) 
 
 // Image tiles never share a pixel, but a 64-pixel start-depth tile spans several image tiles: two
 // threads on alternate columns of one compositor tile, every frame creating its tiles afresh.
-// With the one-thread mode here (image tiles used it until 2026-12-13) the tile creation raced
-// and corrupted the heap now and then.
+// With a compositor whose tiles are created lazily by whichever thread first touches them, the tile
+// creation raced here and corrupted the heap now and then.
 TEST(FootprintMemory, RunCompositorDisjointPixelsFromTwoThreads) {
   RunCompositor c;
   Image image(64, 64);

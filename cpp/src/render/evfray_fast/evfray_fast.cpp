@@ -220,9 +220,9 @@ class EvfRayFastRenderer final : public Renderer {
   // (AtPixel): u.x m.y - u.y m.x. Two products and a difference, not fused, so that E(m -> u) is
   // exactly -E(u -> m) and every tet around an edge sees the same value up to its sign: the walk
   // is watertight with no ordering of the ends (the build turns off the compiler's own
-  // contraction, cmake/isa_level.cmake). Until 2026-12-13 the edge was evaluated from its lower
-  // id; choosing that end was a branch no predictor could learn, and the new form has 10 to 15%
-  // fewer instructions (docs/performance.md). An exact zero leaves the straight path (Zero).
+  // contraction, cmake/isa_level.cmake). Evaluating the edge from its lower id instead would be a
+  // branch no predictor can learn; this form has 10 to 15% fewer instructions than that one
+  // (docs/performance.md). An exact zero leaves the straight path (Zero).
   [[gnu::always_inline]] static Real Edge(const ScreenVertex<Real>& U, const ScreenVertex<Real>& M, Counters& n) {
     const Real e = U.x * M.y - U.y * M.x;
     if (e == 0) [[unlikely]] return Zero(U, M, n);
@@ -301,7 +301,7 @@ class EvfRayFastRenderer final : public Renderer {
   // arithmetic and the compositing order are those of a walk that integrates as it goes, so the
   // image is the same bit for bit. What changes: segment by segment, the reorder window held
   // one step of the walk and one segment's integration, whose exp is a chain of 11 dependent
-  // fused multiply-adds; now the segments are independent work, four to a vector. 2026-12-14,
+  // fused multiply-adds; now the segments are independent work, four to a vector. Measured on
   // peer-vfray at 512, one thread: -36% frame time on blunt and post, -20% on spx2
   // (docs/performance.md). A ray that becomes opaque mid-batch has walked up to kBatch - 1
   // steps too far: their counters (ties, zero-length edges) are counted, their steps are not.
