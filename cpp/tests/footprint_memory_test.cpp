@@ -57,8 +57,9 @@ TEST(FootprintMemory, RunCompositorKeepsFirstRunsAndOrdersLaterOnesAcrossTiles) 
 
 // Image tiles never share a pixel, but a 64-pixel start-depth tile spans several image tiles: two
 // threads on alternate columns of one compositor tile, every frame creating its tiles afresh.
-// With a compositor whose tiles are created lazily by whichever thread first touches them, the tile
-// creation raced here and corrupted the heap now and then.
+// The sharing mode must come from the thread count (SharingOf): in the one-thread mode, which
+// creates tiles without a lock, two threads here raced on the tile creation and corrupted the heap
+// now and then.
 TEST(FootprintMemory, RunCompositorDisjointPixelsFromTwoThreads) {
   RunCompositor c;
   Image image(64, 64);
