@@ -21,6 +21,9 @@ DATA_DIR := $(abspath $(or $(TETCAST_DATA_DIR),../shared/datasets))
 VENV := .venv
 PY := $(VENV)/bin/python
 SNAKEMAKE := $(VENV)/bin/snakemake
+# Before a workflow run: the lock a killed run left is removed when no Snakemake runs here
+# (scripts/unlock_stale.py), so that a run stopped by SIGKILL resumes with the same command.
+UNLOCK_STALE := $(PY) scripts/unlock_stale.py $(SNAKEMAKE)
 
 BUILD := build
 BUILD_ASAN := build-asan
@@ -81,6 +84,7 @@ build-asan: bootstrap
 
 reproduce: build python build-cachestudy bootstrap-paper
 	$(call say,reproduce: workflow with $(CONFIG) into results/)
+	$(UNLOCK_STALE) --configfile $(CONFIG)
 	$(SNAKEMAKE) --configfile $(CONFIG) --cores $(JOBS)
 	@echo "reproduce: done; results are in results/ (see results/README.md)"
 
@@ -88,6 +92,7 @@ reproduce: build python build-cachestudy bootstrap-paper
 # reference -> results/tables/accuracy.{csv,md,tex}, results/figures/accuracy_pareto.{pdf,png}.
 accuracy: build
 	$(call say,accuracy: workflow with configs/accuracy.yaml into results/)
+	$(UNLOCK_STALE) --configfile configs/accuracy.yaml
 	$(SNAKEMAKE) --configfile configs/accuracy.yaml --cores $(JOBS)
 
 # Hexahedral grids as they are against their 5-tet split (docs/hex.md): blunt, post and
@@ -167,6 +172,7 @@ bench-compare:
 .PHONY: performance
 performance: build bootstrap-peers
 	$(call say,performance: configs/performance.yaml into results/tables/performance.csv/.md/.tex)
+	$(UNLOCK_STALE) --configfile configs/performance.yaml
 	$(SNAKEMAKE) --configfile configs/performance.yaml --cores $(JOBS) results/tables/performance.csv results/tables/performance_summary.csv
 
 # How frame time and memory grow with the mesh (SPX and Blunt Fin refined up to 53 million tets) and
@@ -174,12 +180,14 @@ performance: build bootstrap-peers
 .PHONY: scaling
 scaling: build
 	$(call say,scaling: configs/scaling.yaml into results/tables/scaling.csv/.md/.tex and results/figures/scaling.pdf)
+	$(UNLOCK_STALE) --configfile configs/scaling.yaml
 	$(SNAKEMAKE) --configfile configs/scaling.yaml --cores $(JOBS) results/tables/scaling.csv
 # The cluster version (docs/cluster.md): the VF family's frame divided between MPI processes by
 # tetcast-mpi, every division and balance on 1, 2 and 4 processes (configs/cluster.yaml).
 .PHONY: cluster
 cluster: build
 	$(call say,cluster: configs/cluster.yaml into results/tables/cluster.csv/.md/.tex)
+	$(UNLOCK_STALE) --configfile configs/cluster.yaml
 	$(SNAKEMAKE) --configfile configs/cluster.yaml --cores $(JOBS) results/tables/cluster.csv
 
 # The peers beside tetcast in the same run (the "peers" stage of PEERS_CONFIG): the authors' EVF-Ray
@@ -195,6 +203,7 @@ bootstrap-peers: bootstrap
 
 peers: build bootstrap-peers
 	$(call say,peers: the peers stage of $(PEERS_CONFIG) into results/tables/peers.csv/.md/.tex)
+	$(UNLOCK_STALE) --configfile $(PEERS_CONFIG)
 	$(SNAKEMAKE) --configfile $(PEERS_CONFIG) --cores $(JOBS) results/tables/peers.csv
 
 # Lint, a dry run of every config and a real run of the CI config, each into an empty scratch results
