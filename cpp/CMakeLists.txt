@@ -74,6 +74,8 @@ add_custom_target(tetcast_build_info ALL
 file(GLOB_RECURSE TETCAST_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 # The distributed frame needs MPI: its own library, built only with MPI (below).
 list(FILTER TETCAST_CORE_SOURCES EXCLUDE REGEX "/src/distributed/")
+# So does METIS, which only `tetcast mesh partition` calls (below); the part files are core.
+list(FILTER TETCAST_CORE_SOURCES EXCLUDE REGEX "/src/partition/metis_partition.cpp$")
 add_library(tetcast_core STATIC ${TETCAST_CORE_SOURCES} ${BUILD_INFO_CPP})
 add_dependencies(tetcast_core tetcast_build_info)
 target_include_directories(tetcast_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${QHULL_INCLUDE})
@@ -104,6 +106,20 @@ if(TETCAST_APPS)
   add_library(tetcast_cli OBJECT ${TETCAST_APP_SOURCES})
   target_link_libraries(tetcast_cli PUBLIC tetcast_core CLI11::CLI11)
   target_include_directories(tetcast_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/apps/tetcast)
+  # METIS for `tetcast mesh partition` (docs/cluster.md), when found: optional, as MPI is; without
+  # it the command says how to get it.
+  find_path(METIS_INCLUDE_DIR metis.h)
+  find_library(METIS_LIBRARY metis)
+  if(METIS_INCLUDE_DIR AND METIS_LIBRARY)
+    add_library(tetcast_metis STATIC ${CMAKE_CURRENT_SOURCE_DIR}/src/partition/metis_partition.cpp)
+    target_include_directories(tetcast_metis PUBLIC ${METIS_INCLUDE_DIR})
+    target_link_libraries(tetcast_metis PUBLIC tetcast_core ${METIS_LIBRARY})
+    target_link_libraries(tetcast_cli PUBLIC tetcast_metis)
+    target_compile_definitions(tetcast_cli PUBLIC TETCAST_HAVE_METIS=1)
+    message(STATUS "METIS found (${METIS_LIBRARY}): tetcast mesh partition is built")
+  else()
+    message(STATUS "METIS not found: tetcast mesh partition is not built (Debian: libmetis-dev)")
+  endif()
   add_executable(tetcast ${TETCAST_CLI_MAIN})
   target_link_libraries(tetcast PRIVATE tetcast_cli)
   # The perf gate's self-test binary (make build-perfinject, not built by default): the CLI with

@@ -5,6 +5,7 @@
 //   convert IN [--split-hexes] -o OUT          (.off / .vtk / .tcm -> .off / .tcm; hexes -> 12 tets each)
 //   refine IN --levels N -o OUT                (regular 1:8 refinement)
 //   import IN [--scalar NAME] -o OUT.tcm       (any file meshio reads; cmd_mesh_import.cpp)
+//   partition IN --parts P -o DIR              (METIS parts for tetcast-mpi; cmd_mesh_partition.cpp)
 #include <cstdio>
 
 #include "commands.h"
@@ -134,6 +135,7 @@ void AddMeshCommand(CLI::App& app, Action& action) {
     });
   }
   AddMeshImportCommand(*mesh, action);
+  AddMeshPartitionCommand(*mesh, action);
 }
 
 }  // namespace tetcast::cli

@@ -14,6 +14,8 @@ void AddInfoCommand(CLI::App& app, Action& action);
 void AddMeshCommand(CLI::App& app, Action& action);
 // `mesh import`, a subcommand of `mesh` (cmd_mesh_import.cpp).
 void AddMeshImportCommand(CLI::App& mesh, Action& action);
+// `mesh partition`, a subcommand of `mesh` (cmd_mesh_partition.cpp).
+void AddMeshPartitionCommand(CLI::App& mesh, Action& action);
 void AddRenderCommand(CLI::App& app, Action& action);
 void AddStabilityCommand(CLI::App& app, Action& action);
 void AddVersionCommand(CLI::App& app, Action& action);
