@@ -154,19 +154,17 @@ TEST(Scene, WorkSplitKey) {
   EXPECT_THROW(SceneFromYaml("work_split: {tiles: 8}\n", "x.yaml"), InputError);
 }
 
-// work_split.balance is how tetcast-mpi's processes get their items; mesh-parts is named but not built.
+// work_split.balance is how tetcast-mpi's processes get their items; mesh-parts is tetcast-mpi's
+// object-space division (a scene may name it; one process refuses to render it).
 TEST(Scene, WorkSplitBalanceKey) {
   EXPECT_EQ(SceneFromYaml("threads: 1\n", "x.yaml").work_balance, WorkBalance::kDynamic);
   const Scene s = SceneFromYaml("work_split: {mode: image-tiles, balance: static}\n", "x.yaml");
   EXPECT_EQ(s.work_balance, WorkBalance::kStatic);
   EXPECT_EQ(ToString(s.work_balance), "static");
   EXPECT_THROW(SceneFromYaml("work_split: {balance: greedy}\n", "x.yaml"), InputError);
-  try {
-    SceneFromYaml("work_split: {mode: mesh-parts}\n", "x.yaml");
-    ADD_FAILURE() << "mesh-parts accepted";
-  } catch (const RefusedError& e) {
-    EXPECT_NE(std::string(e.what()).find("x.yaml: work_split.mode: 'mesh-parts'"), std::string::npos) << e.what();
-  }
+  const Scene parts = SceneFromYaml("work_split: {mode: mesh-parts}\n", "x.yaml");
+  EXPECT_EQ(parts.work_split, WorkSplit::kMeshParts);
+  EXPECT_EQ(ToString(parts.work_split), "mesh-parts");
 }
 
 TEST(Scene, ZSweepBandsKey) {

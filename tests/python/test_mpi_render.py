@@ -148,7 +148,8 @@ def test_more_processes_than_work_items_is_refused(tmp_path):
 @pytest.mark.parametrize("args,code,message", [
     (["--algorithm", "bunyk"], 3, "tetcast-mpi divides the frames of vfray, evfray and evfray-fast only"),
     (["--algorithm", "vfray", "--threads", "2"], 3, "tetcast-mpi runs one thread per process"),
-    (["--algorithm", "vfray", "--set", "work_split.mode=mesh-parts"], 3, "'mesh-parts'"),
+    # mesh-parts renders a partition directory (tests/python/test_mpi_mesh_parts.py), not a mesh.
+    (["--algorithm", "vfray", "--set", "work_split.mode=mesh-parts"], 2, "no partition manifest here"),
     (["--algorithm", "vfray", "--set", "work_split.balance=greedy"], 2, "work_split.balance"),
 ])
 def test_bad_requests_are_refused_before_the_frame(tmp_path, args, code, message):

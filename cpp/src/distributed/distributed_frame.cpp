@@ -58,18 +58,22 @@ nlohmann::json RankReport::ToJson() const {
           {"bytes_sent", bytes_sent},
           {"peak_rss_bytes", peak_rss},
           {"frame_bytes", frame_bytes},
+          {"mesh_bytes", mesh_bytes},
           {"item_ids", item_ids},
           {"item_seconds", item_seconds}};
 }
 
 DistributedFrame RenderDistributedFrame(MPI_Comm comm, Renderer& renderer, ProcessPart& part, const WorkQueue& queue,
-                                        const PixelOwners& owners, const FrameInput& frame, Image& image) {
+                                        const PixelOwners& owners, const FrameInput& frame, Image& image,
+                                        const DistributedFrameOptions& options) {
   int rank = 0, size = 1;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
   DistributedFrame out;
   RankReport me;
   me.rank = rank;
+  me.mesh_bytes = options.mesh_bytes;
+  const bool own_mesh = part.Scope() == PartScope::kOwnMesh;
   FrameStats stats;
 
   MPI_Barrier(comm);  // a common start: the frame's time is from here
@@ -84,15 +88,17 @@ DistributedFrame RenderDistributedFrame(MPI_Comm comm, Renderer& renderer, Proce
   }
   me.render_s = frame_clock.Seconds();
   // The agreement (the idle time of all but the slowest process): did any fail, and which.
-  const Agreement agreed = AgreeOnFailure(comm, code, out.error);
+  const Agreement agreed = AgreeOnFailure(comm, code, out.error, options.timeout_s, "its share of the frame");
   me.wait_s = frame_clock.Seconds() - me.render_s;
   out.failed_ranks = agreed.failed;
   out.error_code = agreed.worst;
   if (out.error_code) return out;
-  // Every process must have seen the same items (the set-up is deterministic; a difference is a bug).
+  // Every process of a shared frame must have seen the same items (the set-up is deterministic; a
+  // difference is a bug). The parts of a mesh have their own.
   uint64_t items[2] = {part.Items(), ~static_cast<uint64_t>(part.Items())}, most[2];
   MPI_Allreduce(items, most, 2, MPI_UINT64_T, MPI_MAX, comm);
-  if (most[0] != ~most[1]) throw std::logic_error("the processes' frames have different numbers of work items");
+  if (!own_mesh && most[0] != ~most[1])
+    throw std::logic_error("the processes' frames have different numbers of work items");
 
   const double exchange_start = frame_clock.Seconds();
   me.runs_made = part.RunsMade();
@@ -132,15 +138,17 @@ DistributedFrame RenderDistributedFrame(MPI_Comm comm, Renderer& renderer, Proce
     r.wait_s = j.at("idle_s"), r.exchange_s = j.at("exchange_s"), r.items = j.at("items");
     r.runs_made = j.at("runs_made"), r.runs_sent = j.at("runs_sent"), r.runs_received = j.at("runs_received");
     r.bytes_sent = j.at("bytes_sent"), r.peak_rss = j.at("peak_rss_bytes"), r.frame_bytes = j.at("frame_bytes");
+    r.mesh_bytes = j.at("mesh_bytes");
     r.item_ids = j.at("item_ids").get<std::vector<uint32_t>>();
     r.item_seconds = j.at("item_seconds").get<std::vector<double>>();
     out.ranks.push_back(std::move(r));
     out.stats.Merge(StatsFromJson(j.at("stats")));
   }
-  // Summed, but for what every process computes alike (its visible faces: the set-up is
-  // replicated) and the peaks, of which the largest is kept.
+  // Summed, but for what every process computes alike (its visible faces, in a shared frame: the
+  // set-up is replicated; the parts of a mesh have their own) and the peaks, of which the largest
+  // is kept.
   for (auto& [key, value] : out.stats.counters) {
-    if (key == "visible_faces") value /= static_cast<uint64_t>(size);
+    if (key == "visible_faces" && !own_mesh) value /= static_cast<uint64_t>(size);
     if (key.find("peak") == std::string::npos) continue;
     value = 0;
     for (const std::string& text : all) {
@@ -154,7 +162,7 @@ DistributedFrame RenderDistributedFrame(MPI_Comm comm, Renderer& renderer, Proce
 nlohmann::json DistributedJson(const DistributedFrame& f, const std::string& mode, const std::string& balance) {
   double busy_max = 0, busy_sum = 0, idle_sum = 0;
   uint64_t bytes = 0;
-  std::size_t rss_max = 0;
+  std::size_t rss_max = 0, mesh_max = 0, mesh_total = 0;
   nlohmann::json ranks = nlohmann::json::array();
   for (const RankReport& r : f.ranks) {
     busy_max = std::max(busy_max, r.render_s);
@@ -162,6 +170,8 @@ nlohmann::json DistributedJson(const DistributedFrame& f, const std::string& mod
     idle_sum += r.wait_s;
     bytes += r.bytes_sent;
     rss_max = std::max(rss_max, r.peak_rss);
+    mesh_max = std::max(mesh_max, r.mesh_bytes);
+    mesh_total += r.mesh_bytes;
     ranks.push_back(r.ToJson());
   }
   const double n = static_cast<double>(std::max<std::size_t>(1, f.ranks.size()));
@@ -175,6 +185,8 @@ nlohmann::json DistributedJson(const DistributedFrame& f, const std::string& mod
           {"idle_s_total", idle_sum},
           {"bytes_sent_total", bytes},
           {"peak_rss_bytes_max", rss_max},
+          {"mesh_bytes_max", mesh_max},
+          {"mesh_bytes_total", mesh_total},
           {"ranks", ranks}};
 }
 

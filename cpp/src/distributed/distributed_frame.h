@@ -36,6 +36,7 @@ struct RankReport {
   uint64_t runs_made = 0, runs_sent = 0, runs_received = 0;
   uint64_t bytes_sent = 0;  // to other processes: runs, finished tiles and item requests
   std::size_t peak_rss = 0, frame_bytes = 0;  // the process's peak RSS; its renderer's ledger total
+  std::size_t mesh_bytes = 0;  // the mesh it holds (the whole mesh, or its part): vertices, tets, part ids
   std::vector<uint32_t> item_ids;      // the items it rendered, in order
   std::vector<double> item_seconds;    // and each one's seconds
   nlohmann::json ToJson() const;
@@ -50,10 +51,19 @@ struct DistributedFrame {
   FrameStats stats;            // on rank 0: the processes' counts summed
 };
 
+struct DistributedFrameOptions {
+  // The longest a process waits after its items for the others to finish theirs (AwaitEveryProcess).
+  double timeout_s = 600;
+  std::size_t mesh_bytes = 0;  // this process's, for its report
+};
+
 // Collective over `comm`. `renderer` was made with `part` as RendererOptions::part and prepared;
-// `image` is sized to the view and cleared. On success rank 0's image is the frame.
+// `image` is sized to the view and cleared. On success rank 0's image is the frame. With a part
+// of scope kOwnMesh (mesh-parts) every process rendered the visible faces of its own part of the
+// mesh; the runs are exchanged and composited as for groups of visible faces.
 DistributedFrame RenderDistributedFrame(MPI_Comm comm, Renderer& renderer, ProcessPart& part, const WorkQueue& queue,
-                                        const PixelOwners& owners, const FrameInput& frame, Image& image);
+                                        const PixelOwners& owners, const FrameInput& frame, Image& image,
+                                        const DistributedFrameOptions& options = {});
 
 // The distributed part of the metrics: per-rank numbers, load imbalance (max over mean busy time),
 // idle time and bytes sent.

@@ -21,9 +21,19 @@ struct Agreement {
   std::vector<int> failed;   // the ranks that failed
 };
 
+// Waits, at most timeout_s seconds after this process arrives, for every process of `comm` to
+// arrive here too (a barrier with a time limit; `phase` says what they were doing). A process that
+// does not arrive in time (hung, deadlocked) ends the job: rank 0 names the ranks that did not
+// arrive, tells the others, which print it with their own rank, and aborts the job (MPI_Abort:
+// every process, the hung ones too, exits non-zero, before any image is written). If rank 0
+// itself does not arrive, the first process to time out names it and aborts.
+void AwaitEveryProcess(MPI_Comm comm, double timeout_s, const std::string& phase);
+
 // Collective. Each process gives its code (0: fine) and message. A failure of every process (a
 // problem of the input, the same everywhere) is printed once by rank 0; otherwise each failing
 // process prints its own message with its rank, and rank 0 says which ranks failed.
-Agreement AgreeOnFailure(MPI_Comm comm, int code, const std::string& message);
+// With timeout_s > 0, the processes first meet in AwaitEveryProcess (`phase`).
+Agreement AgreeOnFailure(MPI_Comm comm, int code, const std::string& message, double timeout_s = 0,
+                         const std::string& phase = "");
 
 }  // namespace tetcast::distributed

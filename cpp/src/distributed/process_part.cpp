@@ -1,5 +1,7 @@
 #include "distributed/process_part.h"
 
+#include <unistd.h>
+
 #include <csignal>
 #include <limits>
 #include <stdexcept>
@@ -9,14 +11,15 @@
 
 namespace tetcast::distributed {
 
-ProcessPart::ProcessPart(WorkQueue& queue, const PixelOwners& owners, int rank, int processes, InjectedFault fault)
-    : queue_(queue), owners_(owners), rank_(rank), processes_(processes), fault_(fault),
+ProcessPart::ProcessPart(WorkQueue& queue, const PixelOwners& owners, int rank, int processes, InjectedFault fault,
+                         PartScope scope)
+    : queue_(queue), owners_(owners), rank_(rank), processes_(processes), fault_(fault), scope_(scope),
       runs_(static_cast<std::size_t>(processes)) {}
 
 void ProcessPart::Begin(WorkItemKind kind, std::size_t items) {
   if (begun_) throw std::logic_error("ProcessPart: Begin called twice in one frame");
   const char* what = kind == WorkItemKind::kImageTiles ? "image tiles" : "groups of visible faces";
-  if (items < static_cast<std::size_t>(processes_))
+  if (scope_ == PartScope::kSharedFrame && items < static_cast<std::size_t>(processes_))
     throw RefusedError(std::to_string(processes_) + " processes, but the frame has only " + std::to_string(items) +
                        " work items (" + what + "): use at most " + std::to_string(items) +
                        " processes, or a larger image or smaller tiles");
@@ -35,6 +38,7 @@ std::optional<std::size_t> ProcessPart::Next() {
   queue_seconds_ += item_start_ - now;
   if (current_) {
     if (fault_ == InjectedFault::kKill) std::raise(SIGKILL);
+    while (fault_ == InjectedFault::kHang) sleep(1);
     if (fault_ == InjectedFault::kThrow)
       throw std::runtime_error("fault injected on rank " + std::to_string(rank_) + " (TETCAST_MPI_FAIL_RANK)");
     rendered_.push_back(static_cast<uint32_t>(*current_));

@@ -25,20 +25,29 @@ struct SentRun {
 };
 static_assert(sizeof(SentRun) == 28, "SentRun travels as bytes");
 
-// A fault the tests inject on one rank when its first item is handed out (TETCAST_MPI_FAIL_RANK).
-enum class InjectedFault { kNone, kThrow, kKill };
+// A fault the tests inject on one rank when its first item is handed out (TETCAST_MPI_FAIL_RANK):
+// an exception, SIGKILL, or a hang (sleeping for ever, as a deadlocked process would wait).
+enum class InjectedFault { kNone, kThrow, kKill, kHang };
+
+// What the part's items are items of.
+enum class PartScope {
+  kSharedFrame,  // the image-space divisions: the frame's items, shared between the processes
+  kOwnMesh,      // mesh-parts: every item of this process's own part of the mesh is its own
+};
 
 class ProcessPart final : public FramePart {
  public:
   ProcessPart(WorkQueue& queue, const PixelOwners& owners, int rank, int processes,
-              InjectedFault fault = InjectedFault::kNone);
+              InjectedFault fault = InjectedFault::kNone, PartScope scope = PartScope::kSharedFrame);
 
-  // Refuses (RefusedError) a frame with fewer items than processes.
+  // Refuses (RefusedError) a shared frame with fewer items than processes (a part of the mesh may
+  // have any number of visible faces).
   void Begin(WorkItemKind kind, std::size_t items) override;
   std::optional<std::size_t> Next() override;
   void AddRun(std::size_t p, float z0, const Pixel& run) override;
 
   bool Begun() const { return begun_; }
+  PartScope Scope() const { return scope_; }
   WorkItemKind Kind() const { return kind_; }
   std::size_t Items() const { return items_; }
   // The items this process rendered, in the order it rendered them, and each one's seconds.
@@ -55,6 +64,7 @@ class ProcessPart final : public FramePart {
   const PixelOwners& owners_;
   int rank_, processes_;
   InjectedFault fault_;
+  PartScope scope_;
   bool begun_ = false;
   WorkItemKind kind_ = WorkItemKind::kVisibleFaceGroups;
   std::size_t items_ = 0;

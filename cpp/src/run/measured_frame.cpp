@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include "core/error.h"
 #include "core/progress.h"
 #include "integrate/integrator.h"
 #include "measure/callgrind_region.h"
@@ -15,6 +16,9 @@ namespace tetcast {
 
 MeasuredFrame RenderMeasuredFrame(const FrameRequest& request, const Scene& scene, const Mesh& mesh) {
   MeasuredFrame out;
+  if (scene.work_split == WorkSplit::kMeshParts)
+    throw RefusedError(scene.source + ": work_split.mode: mesh-parts divides the mesh between the processes of "
+                       "tetcast-mpi (docs/cluster.md); one process renders it whole with visible-faces or image-tiles");
   const RendererOptions options = RendererOptions::FromScene(scene);
   auto renderer = MakeRenderer(request.algorithm, options);
   const auto integrator = MakeIntegrator(scene.integrator, scene.tf, scene.source);

@@ -264,13 +264,12 @@ void Apply(Scene& s, const YAML::Node& root, const std::string& file, const std:
   if (root["work_split"]) {
     const YAML::Node v = root["work_split"];
     CheckKeys(v, {"mode", "tile_size", "balance"}, file, "work_split");
-    // The object-space division of the distributed frame is named in docs/cluster.md but not built.
-    if (v["mode"] && v["mode"].IsScalar() && v["mode"].Scalar() == "mesh-parts")
-      throw RefusedError(file + ": work_split.mode: 'mesh-parts' (the mesh partitioned between processes) is not "
-                         "implemented yet; use visible-faces or image-tiles");
     if (v["mode"])
       s.work_split = AsEnum<WorkSplit>(
-          v["mode"], {{"visible-faces", WorkSplit::kVisibleFaces}, {"image-tiles", WorkSplit::kImageTiles}}, file,
+          v["mode"], {{"visible-faces", WorkSplit::kVisibleFaces},
+                     {"image-tiles", WorkSplit::kImageTiles},
+                     {"mesh-parts", WorkSplit::kMeshParts}},
+          file,
           "work_split.mode");
     if (v["balance"])
       s.work_balance = AsEnum<WorkBalance>(v["balance"], {{"static", WorkBalance::kStatic}, {"dynamic", WorkBalance::kDynamic}},
@@ -404,7 +403,14 @@ std::string DefaultSceneDir() {
 
 std::string ToString(Precision p) { return p == Precision::kFloat ? "float" : "double"; }
 
-std::string ToString(WorkSplit w) { return w == WorkSplit::kVisibleFaces ? "visible-faces" : "image-tiles"; }
+std::string ToString(WorkSplit w) {
+  switch (w) {
+    case WorkSplit::kVisibleFaces: return "visible-faces";
+    case WorkSplit::kImageTiles: return "image-tiles";
+    case WorkSplit::kMeshParts: return "mesh-parts";
+  }
+  return "visible-faces";
+}
 std::string ToString(WorkBalance b) { return b == WorkBalance::kStatic ? "static" : "dynamic"; }
 
 std::string ToString(DegenerateStrategy d) {

@@ -25,6 +25,10 @@ enum class Quantize { kRound, kTruncate };
 enum class WorkSplit {
   kVisibleFaces,  // groups of visible faces handed out dynamically; workers may share a pixel
   kImageTiles,    // square tiles handed out dynamically; each visible face rasterized per tile
+  // tetcast-mpi only: each process renders its own part of the partitioned mesh (its visible faces
+  // in groups, as kVisibleFaces), and the runs of all parts are composited by depth. One process
+  // refuses it (run/measured_frame.h).
+  kMeshParts,
 };
 // How the processes of a distributed frame (tetcast-mpi, docs/cluster.md) get their work items.
 // Threads always take theirs dynamically.

@@ -41,6 +41,17 @@ struct FrameInput {
 // bound). The integrator is passed in because it may own a table that outlives frames.
 FrameInput MakeFrameInput(const Scene& scene, const Mesh& mesh, const Integrator& integrator);
 
+// What the frame input takes from the whole mesh. A process that holds one part of a partitioned
+// mesh (tetcast-mpi's mesh-parts) gets them from the partition's manifest, so that its view, scalar
+// normalisation and length unit are those of the whole mesh, not of its part.
+struct MeshFrameFacts {
+  Bounds bounds;
+  std::array<double, 2> scalar_range{0, 0};
+  double longest_edge = 0;  // needed only for length_unit: longest-edge
+  std::size_t cells = 0;
+};
+FrameInput MakeFrameInput(const Scene& scene, const MeshFrameFacts& mesh, const Integrator& integrator);
+
 // Options fixed when a renderer is created.
 struct RendererOptions {
   Precision precision = Precision::kFloat;
