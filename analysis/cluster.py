@@ -1,6 +1,8 @@
 """Stage "cluster" (rules/cluster.smk, `make cluster`): the VF family's frame divided between MPI
 processes (``tetcast-mpi render``, docs/cluster.md), each division (groups of visible faces, image
-tiles) with each balance (static, dynamic) on 1 to P processes, the mesh replicated on each.
+tiles) with each balance (static, dynamic) on 1 to P processes, the mesh replicated on each; and
+the object-space division (mesh-parts: the mesh partitioned into P parts by ``tetcast mesh
+partition`` in the job, each process holding its part only; no balance, recorded as ``none``).
 
 One job per (dataset, size, algorithm) runs every (processes, mode, balance) frame of it, round after
 round (``repetitions``), so that the speedup over one process is a ratio of two medians measured in
@@ -37,6 +39,8 @@ from analysis.atomic import write_text
 from analysis.provenance import Provenance
 
 MODES = ("visible-faces", "image-tiles")
+MESH_PARTS = "mesh-parts"  # a mode whose processes render their own parts: no balance
+NO_BALANCE = "none"
 BALANCES = ("static", "dynamic")
 LATEX_COLUMNS = ("dataset", "size", "algorithm", "mode", "balance", "processes", "frame_s", "speedup", "efficiency",
                  "load_imbalance", "bytes_sent", "peak_rss_bytes_per_process")
@@ -100,9 +104,18 @@ def job_inputs(p: ClusterSettings, results: str, datasets: Sequence[str]) -> lis
 
 def frame_command(mpirun: str, binary: str, p: ClusterSettings, mesh: str, algorithm: str, size: int, processes: int,
                   mode: str, balance: str, metrics: str) -> list[str]:
+    """``mesh`` is the partition directory for mesh-parts."""
+    split = ["--set", f"work_split.mode={mode}"]
+    if mode != MESH_PARTS:
+        split += ["--set", f"work_split.balance={balance}"]
     return [mpirun, *p.mpirun_args, "-np", str(processes), binary, "render", "--mesh", mesh, "--algorithm", algorithm,
-            "--size", str(size), "--quiet", "--set", f"work_split.mode={mode}", "--set", f"work_split.balance={balance}",
-            "--set", f"work_split.tile_size={p.tile_size}", "--metrics", metrics]
+            "--size", str(size), "--quiet", *split, "--set", f"work_split.tile_size={p.tile_size}", "--metrics", metrics]
+
+
+def cases_of(p: ClusterSettings) -> list[tuple[int, str, str]]:
+    """Every (processes, mode, balance) frame of a job; mesh-parts once per process count."""
+    return [(n, m, b) for n in p.processes for m in p.modes
+            for b in ((NO_BALANCE,) if m == MESH_PARTS else p.balances)]
 
 
 # What the table keeps of a frame's metrics.
@@ -111,16 +124,18 @@ def frame_record(m: Mapping[str, Any]) -> dict[str, Any]:
     return {"frame_s": m["time_s"]["frame"], "load_imbalance": d["load_imbalance"], "idle_s": d["idle_s_total"],
             "bytes_sent": d["bytes_sent_total"], "peak_rss_bytes_per_process": d["peak_rss_bytes_max"],
             "frame_bytes_per_process": max(r["frame_bytes"] for r in d["ranks"]),
+            "mesh_bytes_per_process": d.get("mesh_bytes_max"),
             "items": sum(r["items"] for r in d["ranks"]), "mesh_sha256": m["mesh"]["sha256"],
             "git_commit": m["provenance"]["git_commit"], "git_dirty": m["provenance"]["git_dirty"]}
 
 
 def run_job(binary: str, p: ClusterSettings, mesh: str, dataset: str, size: int, algorithm: str, out: str,
-            log: str) -> None:
+            log: str, tetcast: str | None = None) -> None:
     """Every (processes, mode, balance) frame, ``repetitions`` rounds, into one JSON. A frame that
-    fails is recorded with its reason and the job goes on."""
+    fails is recorded with its reason and the job goes on. mesh-parts frames render partitions
+    that ``tetcast`` (``tetcast mesh partition``) writes into the job's scratch directory first."""
     mpirun = shutil.which("mpirun")
-    cases = [(n, m, b) for n in p.processes for m in p.modes for b in p.balances]
+    cases = cases_of(p)
     record: dict[str, Any] = {"dataset": dataset, "size": size, "algorithm": algorithm, "cores": os.cpu_count(),
                               "frames": []}
     missing = None
@@ -130,15 +145,31 @@ def run_job(binary: str, p: ClusterSettings, mesh: str, dataset: str, size: int,
         missing = f"no {binary} (built when CMake finds MPI: libopenmpi-dev)"
     Path(log).parent.mkdir(parents=True, exist_ok=True)
     with open(log, "w", encoding="utf-8") as lf, tempfile.TemporaryDirectory() as tmp:
+        partitions: dict[int, str] = {}  # processes -> partition directory
+        unpartitioned: dict[int, str] = {}  # processes -> why there is none
+        for n in sorted({n for n, m, _ in cases if m == MESH_PARTS and not missing}):
+            d = os.path.join(tmp, f"parts-{n}")
+            cmd = [tetcast or os.path.join(os.path.dirname(binary), "tetcast"), "mesh", "partition", mesh,
+                   "--parts", str(n), "-o", d]
+            lf.write("$ " + " ".join(cmd) + "\n")
+            lf.flush()
+            proc = subprocess.run(cmd, stdout=lf, stderr=subprocess.PIPE, text=True, check=False)
+            lf.write(proc.stderr + f"(exit status {proc.returncode})\n")
+            if proc.returncode == 0:
+                partitions[n] = d
+            else:
+                last = (proc.stderr.strip().splitlines() or ["no message"])[-1]
+                unpartitioned[n] = f"tetcast mesh partition exited {proc.returncode}: {last}"
         for rep in range(p.repetitions if not missing else 1):
             for n, m, b in cases:
                 frame: dict[str, Any] = {"processes": n, "mode": m, "balance": b, "repetition": rep}
-                if missing:
-                    frame["missing_reason"] = missing
+                if missing or n in unpartitioned and m == MESH_PARTS:
+                    frame["missing_reason"] = missing or unpartitioned[n]
                     record["frames"].append(frame)
                     continue
                 metrics = os.path.join(tmp, "m.json")
-                cmd = frame_command(mpirun, binary, p, mesh, algorithm, size, n, m, b, metrics)
+                source = partitions[n] if m == MESH_PARTS else mesh
+                cmd = frame_command(mpirun, binary, p, source, algorithm, size, n, m, b, metrics)
                 lf.write("$ " + " ".join(cmd) + "\n")
                 lf.flush()
                 proc = subprocess.run(cmd, stdout=lf, stderr=subprocess.PIPE, text=True, check=False)
@@ -156,12 +187,12 @@ def run_job(binary: str, p: ClusterSettings, mesh: str, dataset: str, size: int,
 def frames_job(p: ClusterSettings, repo: Any, wildcards: Any, input: Any, output: Any, log: Any) -> None:
     """The cluster_frames rule's job (rules/cluster.smk)."""
     run_job(os.path.join(str(repo), p.binary), p, input.mesh, wildcards.clus_dataset, int(wildcards.clus_size),
-            wildcards.clus_algorithm, output[0], log[0])
+            wildcards.clus_algorithm, output[0], log[0], tetcast=str(input.tool))
 
 
 MEDIAN_OF = ("frame_s", "load_imbalance", "idle_s")
 SAME_IN_EVERY_ROUND = ("bytes_sent", "items")  # the runs and tiles of a frame; dynamic balance moves them a little
-LARGEST_OF = ("peak_rss_bytes_per_process", "frame_bytes_per_process")
+LARGEST_OF = ("peak_rss_bytes_per_process", "frame_bytes_per_process", "mesh_bytes_per_process")
 
 
 def build_table(job_files: Sequence[str], provenance_of: Callable[[str], Provenance]) -> pd.DataFrame:
@@ -189,7 +220,8 @@ def build_table(job_files: Sequence[str], provenance_of: Callable[[str], Provena
                 for col in SAME_IN_EVERY_ROUND:
                     row[col] = statistics.median(r[col] for r in ok)
                 for col in LARGEST_OF:
-                    row[col] = max(r[col] for r in ok)
+                    values = [r[col] for r in ok if r.get(col) is not None]  # older records lack the mesh's
+                    row[col] = max(values) if values else None
             reasons = sorted({r["missing_reason"] for r in runs if "missing_reason" in r})
             row["missing_reason"] = "; ".join(reasons) if not ok else None
             prov = provenance_of(ok[0]["mesh_sha256"] if ok else "unknown: no frame completed").as_dict()
@@ -214,7 +246,7 @@ def build_table(job_files: Sequence[str], provenance_of: Callable[[str], Provena
                         for s, n in zip(df["speedup"], df["processes"])]
     first = ["dataset", "size", "algorithm", "mode", "balance", "processes", "cores", "cores_shared", "repetitions",
              "frame_s", "speedup", "efficiency", "load_imbalance", "idle_s", "bytes_sent", "items",
-             "peak_rss_bytes_per_process", "frame_bytes_per_process", "missing_reason"]
+             "peak_rss_bytes_per_process", "frame_bytes_per_process", "mesh_bytes_per_process", "missing_reason"]
     df = df[[c for c in first if c in df.columns] + [c for c in df.columns if c not in first]]
     return df.sort_values(["dataset", "size", "algorithm", "mode", "balance", "processes"]).reset_index(drop=True)
 
@@ -224,7 +256,8 @@ def make_table(job_files: Sequence[str], provenance_of: Callable[[str], Provenan
     table in the log."""
     df = build_table(list(job_files), provenance_of)
     tables.write_table(df, csv[: -len(".csv")],
-                       caption="A frame divided between MPI processes (tetcast-mpi; the mesh replicated): median "
+                       caption="A frame divided between MPI processes (tetcast-mpi; the mesh replicated, or "
+                       "partitioned with mesh-parts): median "
                        "frame seconds, speedup and efficiency over one process, load imbalance, bytes sent and "
                        "peak memory per process; cores_shared marks processes beyond the machine's cores",
                        label="tab:cluster", latex_columns=[c for c in LATEX_COLUMNS if c in df.columns])

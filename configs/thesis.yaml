@@ -75,10 +75,11 @@ scaling:
     meshes: [spx1, spx3]
     size: 512
 # The cluster version the thesis proposes (section 9.1; docs/cluster.md): the VF family's frame
-# divided between MPI processes by groups of visible faces or image tiles, static or dynamic, on
-# 1, 2 and 4 processes (configs/cluster.yaml says what it costs).
+# divided between MPI processes by groups of visible faces or image tiles, static or dynamic, or by
+# parts of the mesh (mesh-parts), on 1, 2 and 4 processes (configs/cluster.yaml says what it costs).
 cluster:
   datasets: [blunt, post, spx2]
   sizes: [512, 1024, 2048]
   algorithms: [vfray, evfray, evfray-fast]
   processes: [1, 2, 4]
+  modes: [visible-faces, image-tiles, mesh-parts]

@@ -513,7 +513,7 @@ properties:
       modes:
         type: array
         uniqueItems: true
-        items: {enum: [visible-faces, image-tiles]}
+        items: {enum: [visible-faces, image-tiles, mesh-parts]}
         default: [visible-faces, image-tiles]
       balances:
         type: array

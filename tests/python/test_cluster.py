@@ -91,3 +91,14 @@ def test_the_stage_is_off_without_datasets_and_its_targets_are_the_table(tmp_pat
     cmd = cluster.frame_command("mpirun", "tetcast-mpi", on, "m.tcm", "vfray", 512, 4, "image-tiles", "static", "m.json")
     assert cmd[:6] == ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-np"]
     assert "work_split.mode=image-tiles" in cmd and "work_split.balance=static" in cmd and cmd[-1] == "m.json"
+
+
+def test_mesh_parts_frames_have_no_balance_and_render_a_partition() -> None:
+    p = replace(cluster.parse_settings({"datasets": ["blunt"], "sizes": [512], "algorithms": ["vfray"]}),
+                processes=(1, 2), modes=("image-tiles", "mesh-parts"))
+    assert cluster.cases_of(p) == [(1, "image-tiles", "static"), (1, "image-tiles", "dynamic"),
+                                   (1, "mesh-parts", "none"), (2, "image-tiles", "static"),
+                                   (2, "image-tiles", "dynamic"), (2, "mesh-parts", "none")]
+    cmd = cluster.frame_command("mpirun", "tetcast-mpi", p, "parts-2", "vfray", 512, 2, "mesh-parts", "none", "m.json")
+    assert cmd[cmd.index("--mesh") + 1] == "parts-2" and "work_split.mode=mesh-parts" in cmd
+    assert not any(a.startswith("work_split.balance") for a in cmd)
