@@ -129,6 +129,7 @@ def test_parts_composite_to_the_one_process_image(cases, tmp_path, mesh, algorit
         m = json.loads(metrics.read_text())
         d = m["distributed"]
         assert (d["processes"], d["mode"], d["balance"]) == (parts, "mesh-parts", "none")
+        assert m["mesh"]["tets"] == d["partition"]["tets"]
         assert d["partition"]["tets"] == sum(json.loads((dirs[parts] / "manifest.json").read_text())["parts"][k]["tets"]
                                              for k in range(parts))
         ranks = d["ranks"]

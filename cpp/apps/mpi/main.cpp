@@ -209,6 +209,10 @@ int Run(const RenderArgs& a, double timeout_s, int rank, int size) {
       // With mesh-parts every process renders its own part whole: the balance does not apply.
       metrics["distributed"] = distributed::DistributedJson(f, ToString(scene->work_split),
                                                             mesh_parts ? "none" : ToString(scene->work_balance));
+      if (mesh_parts) {  // the mesh rendered is the whole one, not rank 0's part
+        metrics["mesh"]["vertices"] = manifest.vertices;
+        metrics["mesh"]["tets"] = manifest.tets;
+      }
       if (mesh_parts)
         metrics["distributed"]["partition"] = {{"manifest", manifest.path},
                                                {"source", manifest.source},

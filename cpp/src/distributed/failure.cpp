@@ -107,7 +107,7 @@ void AwaitEveryProcess(MPI_Comm comm, double timeout_s, const std::string& phase
         MPI_Abort(comm, 1);
       }
     }
-    usleep(1000);
+    usleep(200);  // a fifth of a millisecond late at most, without taking a shared core from a process still at work
   }
   MPI_Waitall(static_cast<int>(notes.size()), notes.data(), MPI_STATUSES_IGNORE);
   if (rank != 0) {
