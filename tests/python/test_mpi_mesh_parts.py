@@ -224,3 +224,14 @@ def test_a_hung_process_ends_the_frame_after_the_timeout(cases, tmp_path, hung):
         hung == 0 and "rank 0 did not finish its share of the frame within the timeout of 2 s" in r.stderr), r.stderr
     assert "no image written" in r.stderr
     assert not npy.exists() and not metrics.exists()
+
+
+def test_the_timeout_ends_an_image_space_frame_too(tmp_path):
+    # Static balance: rank 2 surely gets an item.
+    npy = tmp_path / "image.npy"
+    r = mpirun(3, "--mesh", "synth:cavity", "--algorithm", "vfray", "--size", "72", "--quiet", "--set",
+               "work_split.balance=static", "--set", "work_split.tile_size=16", "--timeout", "2", "--npy", str(npy),
+               env={"TETCAST_MPI_FAIL_RANK": "2:hang"}, timeout=60)
+    assert r.returncode != 0
+    assert "(rank 2) did not finish its share of the frame within the timeout of 2 s" in r.stderr, r.stderr
+    assert not npy.exists()
