@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <set>
 
+#include "core/checksum.h"
 #include "file_helpers.h"
 #include "mesh/synth.h"
 #include "mesh/topology.h"
@@ -103,6 +105,34 @@ TEST(MeshPart, PartFileRoundTripsAndDetectsDamage) {
   EXPECT_INPUT_ERROR(ParseMeshPart(damaged, "p.tcpart"), "p.tcpart", "checksum mismatch");
   EXPECT_INPUT_ERROR(ParseMeshPart(bytes.substr(0, bytes.size() - 7), "p.tcpart"), "p.tcpart", "checksum mismatch");
   EXPECT_INPUT_ERROR(ParseMeshPart("TCMESH..", "p.tcpart"), "p.tcpart", "not a tetcast mesh part file");
+}
+
+// A damaged file whose checksum was made to match (what a fuzzer would try): every header field
+// and every stretch of the arrays set to 0, 1, a large and the largest value is an InputError or a
+// valid part, never a crash, another exception or a huge allocation.
+TEST(MeshPart, ResignedDamageIsAnInputErrorOrAValidPart) {
+  const Mesh m = MakeSynthMesh("cavity", {});
+  const std::string good = MeshPartBytes(SplitMesh(m, SlabsByX(m), 3)[1]);
+  auto resign = [](std::string b) {
+    const std::string hex = Sha256Bytes(b.data(), b.size() - 32);
+    for (std::size_t i = 0; i < 32; ++i) b[b.size() - 32 + i] = static_cast<char>(std::stoi(hex.substr(2 * i, 2), nullptr, 16));
+    return b;
+  };
+  std::size_t errors = 0, valid = 0;
+  for (std::size_t at = 8; at + 4 <= good.size() - 32; at += at < 64 ? 4 : 997)
+    for (const uint32_t value : {0u, 1u, 0x7fffffffu, 0xffffffffu}) {
+      std::string b = good;
+      std::memcpy(&b[at], &value, 4);
+      try {
+        ParseMeshPart(resign(b), "p.tcpart");
+        ++valid;
+      } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("p.tcpart"), std::string::npos);
+        ++errors;
+      }
+    }
+  EXPECT_GT(errors, 20u);
+  EXPECT_GT(valid, 0u);  // a changed coordinate or scalar is still a part
 }
 
 TEST(MeshPart, PartitionDirectoryIsCheckedAgainstItsManifest) {
