@@ -1,7 +1,6 @@
-// ME-Ray's and EME-Ray's implementations for meshes with hexahedra (render/frame/mixed_cells.h).
-// Their registry factories (meray.cpp, emeray.cpp) hand a mesh with hexahedra to these and a
-// tetrahedral mesh to their own tet code (render/frame/by_cell_type.h), so the same name renders
-// both.
+// ME-Ray's and EME-Ray's instantiations for meshes with hexahedra (meray_mixed.cpp). Their registry
+// factories (meray.cpp, emeray.cpp) hand a mesh with hexahedra to these and a tetrahedral mesh to
+// the tet instantiation (render/frame/by_cell_type.h), so the same name renders both.
 #pragma once
 
 #include <memory>
