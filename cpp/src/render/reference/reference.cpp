@@ -73,19 +73,49 @@ class ReferenceRenderer final : public Renderer {
   }
 
   void Render(const FrameInput& frame, Image& image, FrameStats& stats) override {
-    const Mesh& mesh = *mesh_;
     const int W = frame.view.width, H = frame.view.height;
+    const std::vector<ScreenPoint> sp = ProjectVertices(frame);
+    const TileIndex index = BuildTileIndex(sp, W, H);
+
+    // Threads as asked (1 by default): the perf gate needs a deterministic single thread, and the
+    // workflow asks for all cores when it renders references.
+    const int threads = std::max(1, options_.threads);
+    std::vector<FrameStats> worker_stats(threads);
+    const double term = frame.scene.termination_opacity;
+    const auto num_tets = static_cast<uint32_t>(mesh_->NumTets());
+    ParallelFor(static_cast<std::size_t>(index.tw) * index.th, threads, [&](std::size_t tile, int worker) {
+      TraceTile(frame, sp, index, term, num_tets, W, H, tile, image, worker_stats[worker]);
+    });
+    for (const auto& w : worker_stats) stats.Merge(w);
+  }
+
+ private:
+  // Cells (tets, then hexes numbered from NumTets()) binned by the 8 x 8 pixel tiles their
+  // projected bounding box touches: tile i's cells are items[offsets[i] .. offsets[i + 1]).
+  struct TileIndex {
+    int tw, th;  // tiles across and down
+    std::vector<uint32_t> offsets, items;
+  };
+
+  // Projection: every vertex to the screen, with its normalised scalar.
+  std::vector<ScreenPoint> ProjectVertices(const FrameInput& frame) {
+    const Mesh& mesh = *mesh_;
     std::vector<ScreenPoint> sp(mesh.NumVertices());
     for (std::size_t i = 0; i < sp.size(); ++i) {
       const Vec3 s = frame.view.ToScreen(mesh.points[i]);
       sp[i] = {s.x, s.y, s.z, (mesh.scalars[i] - frame.scalar_offset) * frame.scalar_scale};
     }
     ledger_.Set("screen_vertices", sp.size() * sizeof(ScreenPoint), true);
+    return sp;
+  }
 
-    // Tile index: cells (tets, then hexes numbered from NumTets()) binned by the tiles their
-    // projected bounding box touches.
-    const int tw = (W + kTile - 1) / kTile, th = (H + kTile - 1) / kTile;
-    std::vector<uint32_t> offsets(static_cast<std::size_t>(tw) * th + 1, 0);
+  // Visibility, per tile: the tile index of the frame (counted, then filled).
+  TileIndex BuildTileIndex(const std::vector<ScreenPoint>& sp, int W, int H) {
+    const Mesh& mesh = *mesh_;
+    TileIndex index;
+    const int tw = index.tw = (W + kTile - 1) / kTile, th = index.th = (H + kTile - 1) / kTile;
+    std::vector<uint32_t>& offsets = index.offsets;
+    offsets.assign(static_cast<std::size_t>(tw) * th + 1, 0);
     auto tile_range = [&](const auto& t, int& x0, int& x1, int& y0, int& y1) {
       double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
       for (uint32_t v : t) {
@@ -112,80 +142,77 @@ class ReferenceRenderer final : public Renderer {
         for (int x = x0; x <= x1; ++x) ++offsets[static_cast<std::size_t>(y) * tw + x + 1];
     }
     for (std::size_t i = 1; i < offsets.size(); ++i) offsets[i] += offsets[i - 1];
-    std::vector<uint32_t> items(offsets.back());
-    {
-      std::vector<uint32_t> fill(offsets.begin(), offsets.end() - 1);
-      for (uint32_t ti = 0; ti < mesh.NumTets(); ++ti) {
-        int x0, x1, y0, y1;
-        if (!tile_range(mesh.tets[ti], x0, x1, y0, y1)) continue;
-        for (int y = y0; y <= y1; ++y)
-          for (int x = x0; x <= x1; ++x) items[fill[static_cast<std::size_t>(y) * tw + x]++] = ti;
-      }
-      const auto nt = static_cast<uint32_t>(mesh.NumTets());
-      for (uint32_t hi = 0; hi < mesh.NumHexes(); ++hi) {
-        int x0, x1, y0, y1;
-        if (!tile_range(mesh.hexes[hi], x0, x1, y0, y1)) continue;
-        for (int y = y0; y <= y1; ++y)
-          for (int x = x0; x <= x1; ++x) items[fill[static_cast<std::size_t>(y) * tw + x]++] = nt + hi;
-      }
+    std::vector<uint32_t>& items = index.items;
+    items.resize(offsets.back());
+    std::vector<uint32_t> fill(offsets.begin(), offsets.end() - 1);
+    for (uint32_t ti = 0; ti < mesh.NumTets(); ++ti) {
+      int x0, x1, y0, y1;
+      if (!tile_range(mesh.tets[ti], x0, x1, y0, y1)) continue;
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) items[fill[static_cast<std::size_t>(y) * tw + x]++] = ti;
+    }
+    const auto nt = static_cast<uint32_t>(mesh.NumTets());
+    for (uint32_t hi = 0; hi < mesh.NumHexes(); ++hi) {
+      int x0, x1, y0, y1;
+      if (!tile_range(mesh.hexes[hi], x0, x1, y0, y1)) continue;
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) items[fill[static_cast<std::size_t>(y) * tw + x]++] = nt + hi;
     }
     ledger_.Set("tile_index", (offsets.size() + items.size()) * sizeof(uint32_t), true);
-
-    // Threads as asked (1 by default): the perf gate needs a deterministic single thread, and the
-    // workflow asks for all cores when it renders references.
-    const int threads = std::max(1, options_.threads);
-    std::vector<FrameStats> worker_stats(threads);
-    const double term = frame.scene.termination_opacity;
-    const auto num_tets = static_cast<uint32_t>(mesh.NumTets());
-    ParallelFor(static_cast<std::size_t>(tw) * th, threads, [&](std::size_t tile, int worker) {
-      FrameStats& st = worker_stats[worker];
-      std::vector<Segment> segs;
-      const int tx = static_cast<int>(tile % tw), ty = static_cast<int>(tile / tw);
-      const uint32_t* begin = items.data() + offsets[tile];
-      const uint32_t* end = items.data() + offsets[tile + 1];
-      if (begin == end) return;
-      for (int py = ty * kTile; py < std::min(H, (ty + 1) * kTile); ++py)
-        for (int px = tx * kTile; px < std::min(W, (tx + 1) * kTile); ++px) {
-          segs.clear();
-          uint64_t ties = 0;
-          uint64_t odd = 0;
-          for (const uint32_t* it = begin; it != end; ++it) {
-            Segment s;
-            if (*it < num_tets) {
-              if (Intersect(mesh.tets[*it], sp, px, py, s, ties)) segs.push_back(s);
-            } else {
-              odd += !IntersectHex(mesh.hexes[*it - num_tets], sp, px, py, segs, ties);
-            }
-          }
-          if (ties) st.degenerate["exact_ties"] += ties;
-          if (odd) st.degenerate["hex_odd_crossings"] += odd;
-          if (segs.empty()) continue;
-          std::sort(segs.begin(), segs.end(), [](const Segment& a, const Segment& b) { return a.z0 < b.z0; });
-          RayAccumulator acc;
-          ++st.rays;
-          double last_z = -1e300;
-          for (const Segment& s : segs) {
-            // A gap between consecutive segments is a stretch outside the mesh: a re-entry.
-            if (s.z0 > last_z + 1e-9 * (1 + std::abs(last_z))) {
-              ++st.boundary_entries;
-              if (last_z > -1e300) ++st.reentries;
-            }
-            last_z = std::max(last_z, s.z1);
-            ++st.face_crossings;
-            TETCAST_INJECTED_WORK();  // only in tetcast-perfinject, for the perf gate's self-test
-            acc.Add(frame.integrator.Segment(s.t0, s.t1, (s.z1 - s.z0) * frame.length_scale));
-            if (acc.Done(term)) {
-              ++st.early_terminations;
-              break;
-            }
-          }
-          image.At(px, py) = acc.ToPixel();
-        }
-    });
-    for (const auto& w : worker_stats) stats.Merge(w);
+    return index;
   }
 
- private:
+  // Traversal and compositing of one tile's pixels: each ray's segments in the cells of the tile,
+  // sorted by depth and integrated front to back. Inlined into the frame's loop, as it was written.
+  [[gnu::always_inline]] void TraceTile(const FrameInput& frame, const std::vector<ScreenPoint>& sp,
+                                        const TileIndex& index, double term, uint32_t num_tets, int W, int H,
+                                        std::size_t tile, Image& image, FrameStats& st) const {
+    const Mesh& mesh = *mesh_;
+    const int tw = index.tw;
+    std::vector<Segment> segs;
+    const int tx = static_cast<int>(tile % tw), ty = static_cast<int>(tile / tw);
+    const uint32_t* begin = index.items.data() + index.offsets[tile];
+    const uint32_t* end = index.items.data() + index.offsets[tile + 1];
+    if (begin == end) return;
+    for (int py = ty * kTile; py < std::min(H, (ty + 1) * kTile); ++py)
+      for (int px = tx * kTile; px < std::min(W, (tx + 1) * kTile); ++px) {
+        segs.clear();
+        uint64_t ties = 0;
+        uint64_t odd = 0;
+        for (const uint32_t* it = begin; it != end; ++it) {
+          Segment s;
+          if (*it < num_tets) {
+            if (Intersect(mesh.tets[*it], sp, px, py, s, ties)) segs.push_back(s);
+          } else {
+            odd += !IntersectHex(mesh.hexes[*it - num_tets], sp, px, py, segs, ties);
+          }
+        }
+        if (ties) st.degenerate["exact_ties"] += ties;
+        if (odd) st.degenerate["hex_odd_crossings"] += odd;
+        if (segs.empty()) continue;
+        std::sort(segs.begin(), segs.end(), [](const Segment& a, const Segment& b) { return a.z0 < b.z0; });
+        RayAccumulator acc;
+        ++st.rays;
+        double last_z = -1e300;
+        for (const Segment& s : segs) {
+          // A gap between consecutive segments is a stretch outside the mesh: a re-entry.
+          if (s.z0 > last_z + 1e-9 * (1 + std::abs(last_z))) {
+            ++st.boundary_entries;
+            if (last_z > -1e300) ++st.reentries;
+          }
+          last_z = std::max(last_z, s.z1);
+          ++st.face_crossings;
+          TETCAST_INJECTED_WORK();  // only in tetcast-perfinject, for the perf gate's self-test
+          acc.Add(frame.integrator.Segment(s.t0, s.t1, (s.z1 - s.z0) * frame.length_scale));
+          if (acc.Done(term)) {
+            ++st.early_terminations;
+            break;
+          }
+        }
+        image.At(px, py) = acc.ToPixel();
+      }
+  }
+
   // Entry and exit of the ray through pixel (px, py) in tet t, if it crosses it with positive length.
   static bool Intersect(const Tet& t, const std::vector<ScreenPoint>& sp, double px, double py, Segment& out,
                         uint64_t& ties) {
