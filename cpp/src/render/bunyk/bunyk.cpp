@@ -119,22 +119,14 @@ class BunykRenderer final : public Renderer {
 
   void TracePixel(const FrameInput& frame, const Tolerances<Real>& tol, int px, int py, Image& image,
                   FrameStats& st) {
-    uint32_t begin, end;
-    lists_.Range(px, py, begin, end);
-    if (begin == end) return;
-    ++st.rays;
     const Real x = Real(px), y = Real(py);
-    RayAccumulator acc;
-    SegmentChain chain(frame.integrator);
     const double term = frame.scene.termination_opacity;
-    Real z_done = -std::numeric_limits<Real>::infinity();  // depth the ray has reached
-    bool lost = false, first = true;
-    for (uint32_t e = begin; e < end && !acc.Done(term); ++e) {
-      const PixelEntry<Real>& entry = lists_.entries[e];
-      if (entry.z < z_done - tol.z) continue;  // an entry the walk already passed
-      ++st.boundary_entries;
-      if (!first) ++st.reentries;
-      first = false;
+    // The walk from one entry of the pixel's list; returns whether the ray was lost. Forced
+    // inline: left out of line, its captures are read through the closure at every step (+1.5%
+    // instructions), and this is the code the thesis tables measure.
+    TraceEntryList(lists_, frame, tol.z, px, py, image, st,
+                   [&](const PixelEntry<Real>& entry, RayAccumulator& acc, SegmentChain& chain, Real& z_done)
+                       __attribute__((always_inline)) {
       uint32_t cell = static_cast<uint32_t>(faces_.cells[entry.face][0]);
       int in_local = LocalIndex(cell, entry.face);
       Real z_in = entry.z, t_in = params_[entry.face].T(x, y);
@@ -142,8 +134,7 @@ class BunykRenderer final : public Renderer {
       for (long steps = 0;; ++steps) {
         if (steps >= frame.max_steps_per_ray) {
           ++st.degenerate["step_bound"];
-          lost = true;
-          break;
+          return true;
         }
         const auto& cf = cell_faces_[cell];
         auto params_of = [&](int f) -> const FaceParams<Real>& { return params_[cf[f]]; };
@@ -184,8 +175,7 @@ class BunykRenderer final : public Renderer {
             }
           }
           ++st.degenerate["no_exit"];
-          lost = true;
-          break;
+          return true;
         }
         ++st.face_crossings;
         if (z_out > z_in) {
@@ -195,21 +185,19 @@ class BunykRenderer final : public Renderer {
         z_done = z_out;
         if (acc.Done(term)) {
           ++st.early_terminations;
-          break;
+          return false;
         }
         const uint32_t fo = cf[out_local];
         const auto& fc = faces_.cells[fo];
         const int32_t next = fc[0] == static_cast<int32_t>(cell) ? fc[1] : fc[0];
-        if (next == kNoCell) break;  // left the mesh: resume from the pixel list
+        if (next == kNoCell) return false;  // left the mesh: resume from the pixel list
         prev = static_cast<int32_t>(cell);
         cell = static_cast<uint32_t>(next);
         in_local = LocalIndex(cell, fo);
         z_in = z_out;
         t_in = t_out;
       }
-    }
-    if (lost) ++st.rays_lost;
-    image[static_cast<std::size_t>(py) * frame.view.width + px] = acc.ToPixel();
+    });
   }
 
   RendererOptions options_;

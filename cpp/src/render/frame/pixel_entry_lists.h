@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "core/parallel.h"
@@ -17,6 +18,9 @@
 #include "render/frame/face_params.h"
 #include "render/frame/face_raster.h"
 #include "render/frame/frame_memory_model.h"
+#include "render/frame/ray_accumulator.h"
+#include "render/frame/renderer.h"
+#include "integrate/segment_chain.h"
 
 namespace tetcast {
 
@@ -55,6 +59,37 @@ void ForEachFootprintPixel(const PixelEntryLists<Real>& lists, int threads, Trac
     const int py = lists.y0 + static_cast<int>(row);
     for (int px = lists.x0; px < lists.x0 + lists.w; ++px) trace(px, py, worker);
   });
+}
+
+// The ray of pixel (px, py) through its entry list, as Bunyk, ME-Ray and EME-Ray trace it: from
+// each entry the ray has not passed yet (deeper than the depth it reached, z_done), walk(entry,
+// acc, chain, z_done) walks through the mesh until the ray leaves it, saturates or is lost
+// (returns true if lost), integrating into acc; then the pixel is written. Counts rays,
+// boundary entries, re-entries and lost rays. Forced inline: each renderer's walk compiles into
+// its own TracePixel as it did when the loop was written there.
+template <typename Real, typename Walk>
+[[gnu::always_inline]] inline void TraceEntryList(const PixelEntryLists<Real>& lists, const FrameInput& frame,
+                                                  Real tol_z, int px, int py, Image& image, FrameStats& st,
+                                                  Walk&& walk) {
+  uint32_t begin, end;
+  lists.Range(px, py, begin, end);
+  if (begin == end) return;
+  ++st.rays;
+  RayAccumulator acc;
+  SegmentChain chain(frame.integrator);
+  const double term = frame.scene.termination_opacity;
+  Real z_done = -std::numeric_limits<Real>::infinity();  // depth the ray has reached
+  bool lost = false, first = true;
+  for (uint32_t e = begin; e < end && !acc.Done(term); ++e) {
+    const PixelEntry<Real>& entry = lists.entries[e];
+    if (entry.z < z_done - tol_z) continue;  // an entry the walk already passed
+    ++st.boundary_entries;
+    if (!first) ++st.reentries;
+    first = false;
+    if (walk(entry, acc, chain, z_done)) lost = true;
+  }
+  if (lost) ++st.rays_lost;
+  image[static_cast<std::size_t>(py) * frame.view.width + px] = acc.ToPixel();
 }
 
 // Builds the lists for the visible faces. For face k: verts(k, ids, v) fills its 3 vertex ids and

@@ -175,28 +175,11 @@ class MeRayFamilyRenderer final : public Renderer {
   // to face neighbour until the ray leaves the mesh, integrating a segment per cell.
   void TracePixel(const FrameInput& frame, const Tolerances<Real>& tol, int px, int py, int worker, Image& image,
                   Worker& w) {
-    FrameStats& st = w.stats;
-    uint32_t begin, end;
-    lists_.Range(px, py, begin, end);
-    if (begin == end) return;
-    ++st.rays;
-    const Real x = Real(px), y = Real(py);
-    RayAccumulator acc;
-    SegmentChain chain(frame.integrator);
-    const double term = frame.scene.termination_opacity;
-    Real z_done = -std::numeric_limits<Real>::infinity();  // depth the ray has reached
-    bool lost = false, first = true;
     const Mesh& mesh = *mesh_;
-    for (uint32_t e = begin; e < end && !acc.Done(term); ++e) {
-      const PixelEntry<Real>& entry = lists_.entries[e];
-      if (entry.z < z_done - tol.z) continue;  // an entry the walk already passed
-      ++st.boundary_entries;
-      if (!first) ++st.reentries;
-      first = false;
-      if (WalkFromEntry(frame, tol, mesh, entry, x, y, worker, w, acc, chain, z_done)) lost = true;
-    }
-    if (lost) ++st.rays_lost;
-    image[static_cast<std::size_t>(py) * frame.view.width + px] = acc.ToPixel();
+    TraceEntryList(lists_, frame, tol.z, px, py, image, w.stats,
+                   [&](const PixelEntry<Real>& entry, RayAccumulator& acc, SegmentChain& chain, Real& z_done) {
+                     return WalkFromEntry(frame, tol, mesh, entry, Real(px), Real(py), worker, w, acc, chain, z_done);
+                   });
   }
 
   // The walk from one entry of the pixel's list: each step asks the cell policy for the exit,
