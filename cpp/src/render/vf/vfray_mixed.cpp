@@ -225,6 +225,45 @@ class VfRayMixedRenderer final : public Renderer {
     return false;
   }
 
+  // The exit test of one step among the cell's facets: the candidates (n of them) and the kind
+  // of exit, `ch` the chosen candidate. With no exit it tries again with depths from the facets'
+  // vertices: a face seen nearly edge-on has an ill-conditioned plane, whose depth at the pixel
+  // can fall before the entry and hide the real exit from the test; its vertices do not lie.
+  template <typename ParamsOf>
+  static ExitKind StepExit(const CellFacets<Real>& cf, int in_f, Real x, Real y, Real z_in,
+                           const Tolerances<Real>& tol, Real slack, ParamsOf& params_of,
+                           ExitCandidate<Real> cand[kHexFacets], int& n, int& ch, FrameStats& st) {
+    n = ExitCandidates(cf, in_f, x, y, z_in, tol.bary, tol, false, params_of, cand);
+    ExitKind kind = DecideExit(cf, cand, n, slack, ch);
+    if (kind != ExitKind::kNoExit) return kind;
+    n = ExitCandidates(cf, in_f, x, y, z_in, tol.bary, tol, true, params_of, cand);
+    kind = DecideExit(cf, cand, n, slack, ch);
+    if (kind == ExitKind::kRegular) {
+      ++st.degenerate["interpolated_exit"];
+      params_of(cand[ch].facet);  // the exit facet is in computedFaces like any other
+    }
+    return kind;
+  }
+
+  // The perturbation strategy: the exit decided with the pixel moved off the edge; on a regular
+  // exit, its facet and the real ray's depth and scalar there.
+  template <typename ParamsOf>
+  static bool PerturbedExit(const CellFacets<Real>& cf, int in_f, Real x, Real y, Real z_in,
+                            const Tolerances<Real>& tol, Real slack, ParamsOf& params_of, int& out, Real& z_out,
+                            Real& t_out) {
+    Real qx, qy;
+    MixedPerturbedPixel(cf, x, y, tol, qx, qy);
+    ExitCandidate<Real> pc[kHexFacets];
+    const int m = ExitCandidates(cf, in_f, qx, qy, z_in, Real(0), tol, false, params_of, pc);
+    int pch;
+    if (DecideExit(cf, pc, m, slack, pch) != ExitKind::kRegular) return false;
+    out = pc[pch].facet;
+    const FaceParams<Real>& fp = params_of(out);  // the depth is the real ray's
+    z_out = std::clamp(fp.Z(x, y), cf.ZLo(out), cf.ZHi(out));
+    t_out = std::clamp(fp.T(x, y), cf.TLo(out), cf.THi(out));
+    return true;
+  }
+
   // One run: the ray of pixel (px, py) from visible facet `in_f` of `cell` until it leaves the
   // mesh, saturates or is lost; then handed to the run compositor.
   void TraceRun(Worker& w, const Context& c, uint32_t cell, int in_f, Real z_in, Real t_in, int px, int py) {
@@ -261,37 +300,16 @@ class VfRayMixedRenderer final : public Renderer {
       }
       cf.Load(mesh, sv_, cell);
       auto params_of = [&](int f) -> const FaceParams<Real>& { return Lookup(w, cell, f); };
-      int n = ExitCandidates(cf, in_f, x, y, z_in, c.tol.bary, c.tol, false, params_of, cand);
-      int ch;
-      ExitKind kind = DecideExit(cf, cand, n, slack, ch);
-      if (kind == ExitKind::kNoExit) {
-        // A face seen nearly edge-on has an ill-conditioned plane, whose depth at the pixel can
-        // fall before the entry and hide the real exit from the test; its vertices do not lie.
-        n = ExitCandidates(cf, in_f, x, y, z_in, c.tol.bary, c.tol, true, params_of, cand);
-        kind = DecideExit(cf, cand, n, slack, ch);
-        if (kind == ExitKind::kRegular) {
-          ++st.degenerate["interpolated_exit"];
-          params_of(cand[ch].facet);  // the exit facet is in computedFaces like any other
-        }
-      }
+      int n, ch;
+      const ExitKind kind = StepExit(cf, in_f, x, y, z_in, c.tol, slack, params_of, cand, n, ch, st);
       int out = kind == ExitKind::kRegular ? cand[ch].facet : -1;
       Real z_out = out >= 0 ? cand[ch].z : Real(0), t_out = out >= 0 ? cand[ch].t : Real(0);
       if (kind != ExitKind::kRegular) {
         if (n >= 2) ++st.degenerate[OnVertex(cf, cand, n, x, y, c.tol.bary) ? "vertex" : "edge"];
         ++st.degenerate[kind == ExitKind::kNoExit ? "no_exit" : "multiple_exits"];
         if (strategy_ == DegenerateStrategy::kPerturb) {
-          Real qx, qy;
-          MixedPerturbedPixel(cf, x, y, c.tol, qx, qy);
-          ExitCandidate<Real> pc[kHexFacets];
-          const int m = ExitCandidates(cf, in_f, qx, qy, z_in, Real(0), c.tol, false, params_of, pc);
-          int pch;
-          if (DecideExit(cf, pc, m, slack, pch) == ExitKind::kRegular) {
-            out = pc[pch].facet;
-            const FaceParams<Real>& fp = params_of(out);  // the depth is the real ray's
-            z_out = std::clamp(fp.Z(x, y), cf.ZLo(out), cf.ZHi(out));
-            t_out = std::clamp(fp.T(x, y), cf.TLo(out), cf.THi(out));
+          if (PerturbedExit(cf, in_f, x, y, z_in, c.tol, slack, params_of, out, z_out, t_out))
             ++st.degenerate["perturbed"];
-          }
         } else if (strategy_ == DegenerateStrategy::kUseSet) {
           // Through an edge or vertex: integrate up to it, then search where the ray goes on.
           if (kind == ExitKind::kOnEdge && integrate_to(cand[ch].z, cand[ch].t)) {
