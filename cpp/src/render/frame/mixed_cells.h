@@ -307,4 +307,24 @@ void MixedPerturbedPixel(const CellFacets<Real>& c, Real x, Real y, const Tolera
   px = x + d * Real(0.9396926), py = y + d * Real(0.3420201);  // 20 degrees
 }
 
+// The perturbation strategy's exit from a cell entered through facet `in_f`: decided with the pixel
+// moved off the edge (MixedPerturbedPixel); on a regular exit, its facet and the real ray's depth
+// and scalar there. False when even the moved pixel finds no regular exit. ME-Ray's and VF-Ray's
+// walks on mixed meshes both take it.
+template <typename Real, typename ParamsOf>
+bool MixedPerturbedExit(const CellFacets<Real>& c, int in_f, Real x, Real y, Real z_in, const Tolerances<Real>& tol,
+                        Real slack, ParamsOf& params_of, int& out, Real& z_out, Real& t_out) {
+  Real qx, qy;
+  MixedPerturbedPixel(c, x, y, tol, qx, qy);
+  ExitCandidate<Real> pc[kHexFacets];
+  const int m = ExitCandidates(c, in_f, qx, qy, z_in, Real(0), tol, false, params_of, pc);
+  int pch;
+  if (DecideExit(c, pc, m, slack, pch) != ExitKind::kRegular) return false;
+  out = pc[pch].facet;
+  const auto& fp = params_of(out);  // the depth is the real ray's
+  z_out = std::clamp(fp.Z(x, y), c.ZLo(out), c.ZHi(out));
+  t_out = std::clamp(fp.T(x, y), c.TLo(out), c.THi(out));
+  return true;
+}
+
 }  // namespace tetcast

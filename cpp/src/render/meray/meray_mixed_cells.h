@@ -139,17 +139,7 @@ struct MixedStep {
   }
 
   bool Perturbed(int& out, Real& z_out) {
-    Real qx, qy;
-    MixedPerturbedPixel(c, x, y, tol, qx, qy);
-    ExitCandidate<Real> pc[kHexFacets];
-    const int m = ExitCandidates(c, in_f, qx, qy, z_in, Real(0), tol, false, params_of, pc);
-    int pch;
-    if (DecideExit(c, pc, m, slack, pch) != ExitKind::kRegular) return false;
-    out = pc[pch].facet;
-    const FaceParams<Real> fp = params_of(out);  // the depth is the real ray's
-    z_out = std::clamp(fp.Z(x, y), c.ZLo(out), c.ZHi(out));
-    t = std::clamp(fp.T(x, y), c.TLo(out), c.THi(out));
-    return true;
+    return MixedPerturbedExit(c, in_f, x, y, z_in, tol, slack, params_of, out, z_out, t);
   }
 };
 

@@ -245,25 +245,6 @@ class VfRayMixedRenderer final : public Renderer {
     return kind;
   }
 
-  // The perturbation strategy: the exit decided with the pixel moved off the edge; on a regular
-  // exit, its facet and the real ray's depth and scalar there.
-  template <typename ParamsOf>
-  static bool PerturbedExit(const CellFacets<Real>& cf, int in_f, Real x, Real y, Real z_in,
-                            const Tolerances<Real>& tol, Real slack, ParamsOf& params_of, int& out, Real& z_out,
-                            Real& t_out) {
-    Real qx, qy;
-    MixedPerturbedPixel(cf, x, y, tol, qx, qy);
-    ExitCandidate<Real> pc[kHexFacets];
-    const int m = ExitCandidates(cf, in_f, qx, qy, z_in, Real(0), tol, false, params_of, pc);
-    int pch;
-    if (DecideExit(cf, pc, m, slack, pch) != ExitKind::kRegular) return false;
-    out = pc[pch].facet;
-    const FaceParams<Real>& fp = params_of(out);  // the depth is the real ray's
-    z_out = std::clamp(fp.Z(x, y), cf.ZLo(out), cf.ZHi(out));
-    t_out = std::clamp(fp.T(x, y), cf.TLo(out), cf.THi(out));
-    return true;
-  }
-
   // One run: the ray of pixel (px, py) from visible facet `in_f` of `cell` until it leaves the
   // mesh, saturates or is lost; then handed to the run compositor.
   void TraceRun(Worker& w, const Context& c, uint32_t cell, int in_f, Real z_in, Real t_in, int px, int py) {
@@ -308,7 +289,7 @@ class VfRayMixedRenderer final : public Renderer {
         if (n >= 2) ++st.degenerate[OnVertex(cf, cand, n, x, y, c.tol.bary) ? "vertex" : "edge"];
         ++st.degenerate[kind == ExitKind::kNoExit ? "no_exit" : "multiple_exits"];
         if (strategy_ == DegenerateStrategy::kPerturb) {
-          if (PerturbedExit(cf, in_f, x, y, z_in, c.tol, slack, params_of, out, z_out, t_out))
+          if (MixedPerturbedExit(cf, in_f, x, y, z_in, c.tol, slack, params_of, out, z_out, t_out))
             ++st.degenerate["perturbed"];
         } else if (strategy_ == DegenerateStrategy::kUseSet) {
           // Through an edge or vertex: integrate up to it, then search where the ray goes on.
