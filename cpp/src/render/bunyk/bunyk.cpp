@@ -86,8 +86,7 @@ class BunykRenderer final : public Renderer {
     ledger_.Set("pixel_lists", lists_.Bytes(), true);
     stats.counters["list_entries"] += lists_.entries.size();
 
-    Real depth_extent = 0;
-    for (const auto& v : sv_) depth_extent = std::max(depth_extent, std::abs(v.z));
+    const Real depth_extent = DepthExtent(sv_);
     const Tolerances<Real> tol = MakeTolerances<Real>(options_, depth_extent);
     const int threads = std::max(1, options_.threads);
     std::vector<FrameStats> ws(threads);

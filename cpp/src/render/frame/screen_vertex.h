@@ -3,6 +3,8 @@
 // exactly EVF-Ray's vertList record.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "mesh/mesh.h"
@@ -25,6 +27,15 @@ void TransformVertices(const Mesh& mesh, const FrameInput& frame, std::vector<Sc
     out[i] = {static_cast<Real>(s.x), static_cast<Real>(s.y), static_cast<Real>(s.z),
               static_cast<Real>((mesh.scalars[i] - frame.scalar_offset) * frame.scalar_scale)};
   }
+}
+
+// The largest |depth| of the screen vertices: the scale the depth tolerances (MakeTolerances) and
+// tie widths of a frame are relative to.
+template <typename Real>
+Real DepthExtent(const std::vector<ScreenVertex<Real>>& sv) {
+  Real extent = 0;
+  for (const auto& v : sv) extent = std::max(extent, std::abs(v.z));
+  return extent;
 }
 
 }  // namespace tetcast

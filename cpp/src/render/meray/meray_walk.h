@@ -94,8 +94,7 @@ class MeRayFamilyRenderer final : public Renderer {
     FindVisibleFaces();
     ProjectVisibleFaces(frame.view.width, frame.view.height, stats);
 
-    Real depth_extent = 0;
-    for (const auto& v : sv_) depth_extent = std::max(depth_extent, std::abs(v.z));
+    const Real depth_extent = DepthExtent(sv_);
     const Tolerances<Real> tol = MakeTolerances<Real>(options_, depth_extent);
     const int threads = std::max(1, options_.threads);
     faces_.BeginFrame(threads);

@@ -67,8 +67,7 @@ class VfRayMixedRenderer final : public Renderer {
     const Mesh& mesh = *mesh_;
     const int W = frame.view.width, H = frame.view.height;
     TransformVertices(mesh, frame, sv_);
-    Real depth_extent = 0;
-    for (const auto& v : sv_) depth_extent = std::max(depth_extent, std::abs(v.z));
+    const Real depth_extent = DepthExtent(sv_);
     const Context ctx{frame, MakeTolerances<Real>(options_, depth_extent), W, image, threads_ > 1};
 
     // Visible facets: oriented in double exactly as the rasterizer decides coverage.

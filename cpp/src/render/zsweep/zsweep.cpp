@@ -115,8 +115,7 @@ class ZSweepRenderer final : public Renderer {
     const int W = frame.view.width, H = frame.view.height;
     TransformVertices(mesh, frame, sv_);
     // Coplanar faces' depths at a pixel agree to a few ulps of the depths (see the lists' header).
-    Real depth_extent = 0;
-    for (const auto& v : sv_) depth_extent = std::max(depth_extent, std::abs(v.z));
+    const Real depth_extent = DepthExtent(sv_);
     tie_z_ = 16 * std::numeric_limits<Real>::epsilon() * std::max(depth_extent, Real(1e-30));
 
     // The event list: vertices that belong to some face, by depth (ties by id, for a fixed order).
