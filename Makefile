@@ -165,11 +165,14 @@ scaling: build
 	$(call say,scaling: configs/scaling.yaml into results/tables/scaling.csv/.md/.tex and results/figures/scaling.pdf)
 	$(SNAKEMAKE) --configfile configs/scaling.yaml --cores $(JOBS) results/tables/scaling.csv
 # The cluster version (docs/cluster.md): the VF family's frame divided between MPI processes by
-# tetcast-mpi, every division and balance on 1, 2 and 4 processes (configs/cluster.yaml).
+# tetcast-mpi, every division and balance on 1, 2 and 4 processes (configs/cluster.yaml), and the
+# model of 1,024 nodes fed with those measurements (results/tables/cluster_model.*, cluster_capacity.*,
+# results/figures/cluster_model.*).
 .PHONY: cluster
 cluster: build
-	$(call say,cluster: configs/cluster.yaml into results/tables/cluster.csv/.md/.tex)
-	$(SNAKEMAKE) --configfile configs/cluster.yaml --cores $(JOBS) results/tables/cluster.csv
+	$(call say,cluster: configs/cluster.yaml into results/tables/cluster.csv/.md/.tex and the model of 1024 nodes)
+	$(SNAKEMAKE) --configfile configs/cluster.yaml --cores $(JOBS) results/tables/cluster.csv \
+	    results/tables/cluster_model.csv
 
 # The peers beside tetcast in the same run (the "peers" stage of PEERS_CONFIG): the authors' EVF-Ray
 # code, from a checkout or mirror given as PEERS_AUTHORS_SOURCE=PATH (never part of this repository),

@@ -105,13 +105,34 @@ def frame_command(mpirun: str, binary: str, p: ClusterSettings, mesh: str, algor
             "--set", f"work_split.tile_size={p.tile_size}", "--metrics", metrics]
 
 
+# Per process, what the model of many nodes (analysis/cluster_model_inputs.py) reads of a frame: where
+# its time went, what it sent, and each item it rendered with its seconds (on one process the
+# per-item costs the model deals out; on several, what an item cost there).
+RANK_KEYS = ("busy_s", "items_s", "queue_s", "idle_s", "exchange_s", "items", "runs_made", "runs_sent",
+             "runs_received", "bytes_sent", "peak_rss_bytes", "item_ids", "item_seconds")
+
+
+def _rank_record(r: Mapping[str, Any]) -> dict[str, Any]:
+    return {k: r[k] for k in RANK_KEYS if k in r}
+
+
+def _ledger_bytes(m: Mapping[str, Any], per_frame: bool) -> int:
+    return sum(int(v.get("peak", 0)) for v in (m.get("bytes") or {}).values() if bool(v.get("per_frame")) == per_frame)
+
+
 # What the table keeps of a frame's metrics.
 def frame_record(m: Mapping[str, Any]) -> dict[str, Any]:
     d = m["distributed"]
+    ranks = d["ranks"]
+    counts = m.get("counts") or {}
     return {"frame_s": m["time_s"]["frame"], "load_imbalance": d["load_imbalance"], "idle_s": d["idle_s_total"],
             "bytes_sent": d["bytes_sent_total"], "peak_rss_bytes_per_process": d["peak_rss_bytes_max"],
-            "frame_bytes_per_process": max(r["frame_bytes"] for r in d["ranks"]),
-            "items": sum(r["items"] for r in d["ranks"]), "mesh_sha256": m["mesh"]["sha256"],
+            "frame_bytes_per_process": max(r["frame_bytes"] for r in ranks),
+            "items": sum(r["items"] for r in ranks), "mesh_sha256": m["mesh"]["sha256"],
+            "tets": m["mesh"].get("tets"), "vertices": m["mesh"].get("vertices"),
+            "mesh_bytes": _ledger_bytes(m, False), "per_frame_bytes": _ledger_bytes(m, True),
+            "framebuffer_bytes": m.get("framebuffer_bytes"), "boundary_entries": counts.get("boundary_entries"),
+            "ranks": [_rank_record(r) for r in ranks],
             "git_commit": m["provenance"]["git_commit"], "git_dirty": m["provenance"]["git_dirty"]}
 
 

@@ -49,15 +49,20 @@ PAPER_TABLES = {
     "claims": "Claims",
     "performance_summary": "Performance on the authors' scene",
     "scaling_fits": "Cost as the work grows",
+    "cluster_model": "The cluster model against the measured points",
+    "cluster_capacity": "The largest mesh of the object-space division",
 }
 # Tables of stages that run from a config of their own (`make performance`): shown when the results
 # directory has them, whatever the config of the paper's run (their rows carry their own provenance),
 # else a gap saying what makes them.
 OPTIONAL_TABLES = {"performance_summary": "run `make performance` (configs/performance.yaml)",
                    "peers": "run `make peers` (the peers stage of configs/performance.yaml)",
-                   "scaling_fits": "run `make scaling` (configs/scaling.yaml)"}
+                   "scaling_fits": "run `make scaling` (configs/scaling.yaml)",
+                   "cluster_model": "run `make cluster` (configs/cluster.yaml)",
+                   "cluster_capacity": "run `make cluster` (configs/cluster.yaml)"}
 # Figures of such stages, likewise.
-OPTIONAL_FIGURES = {"scaling": "run `make scaling` (configs/scaling.yaml)"}
+OPTIONAL_FIGURES = {"scaling": "run `make scaling` (configs/scaling.yaml)",
+                    "cluster_model": "run `make cluster` (configs/cluster.yaml)"}
 PAPER_FIGURES = {
     "fig_7_1": "Figure 7.1",
     "fig_7_2": "Figure 7.2",
@@ -70,6 +75,7 @@ PAPER_FIGURES = {
     "fig_8_7": "Figure 8.7",
     "fig_time": "time figure, not in the thesis",
     "scaling": "scaling figure, not in the thesis",
+    "cluster_model": "cluster model figure, not in the thesis",
 }
 PROVENANCE = ("git_commit", "git_dirty", "config", "compiler", "cpu", "date")
 
@@ -330,6 +336,115 @@ def scaling_numbers(tables_dir: Path) -> dict[str, Value]:
     return out
 
 
+# cluster.*: the cluster stage's measured points and its model of many nodes (``make cluster``).
+CLUSTER_NETWORKS = ("10GbE", "100Gb")
+CLUSTER_MODES = {"visible-faces": "faces", "image-tiles": "tiles"}
+CLUSTER_BALANCES = ("static", "dynamic")
+
+
+def _big(n: float) -> str:
+    """A count too large to read in digits: millions or billions, two significant digits and more."""
+    for unit, scale in (("billion", 1e9), ("million", 1e6)):
+        if n >= scale:
+            return f"{n / scale:,.0f} {unit}".replace(",", "{,}") if n >= 100 * scale else f"{n / scale:.1f} {unit}"
+    return f"{n:,.0f}".replace(",", "{,}")
+
+
+def _span(out: dict[str, Value], key: str, vals: list[float], digits: int, why: str) -> None:
+    for end, pick in (("min", min), ("max", max)):
+        out[f"{key}.{end}"] = _fmt(pick(vals), digits) if vals else Missing(why)
+
+
+def cluster_numbers(tables_dir: Path) -> dict[str, Value]:
+    """The measured points (tables/cluster.csv), the model's error at them and its answers
+    (tables/cluster_model.csv: each key's min and max over the datasets, sizes and renderers), and
+    the object-space division's largest mesh (tables/cluster_capacity.csv)."""
+    why = f"not in the results: {OPTIONAL_TABLES['cluster_model']}"
+    out: dict[str, Value] = {}
+    measured_path, model_path, cap_path = (tables_dir / f"{t}.csv" for t in ("cluster", "cluster_model",
+                                                                                "cluster_capacity"))
+    measured = _read_csv(measured_path) if measured_path.is_file() else []
+    rows = _read_csv(model_path) if model_path.is_file() else []
+    for n in (2, 4):
+        sel = [r for r in measured if r.get("processes") == str(n)]
+        _span(out, f"cluster.measured.p{n}.efficiency", [v for v in (_float(r.get("efficiency")) for r in sel)
+                                                          if v is not None], 2, why)
+        out[f"cluster.measured.p{n}.shared"] = (("yes" if any(r.get("cores_shared") == "True" for r in sel) else "no")
+                                                if sel else Missing(why))
+    cores = {r.get("cores") for r in measured if r.get("cores")}
+    out["cluster.measured.cores"] = ", ".join(sorted(cores)) if cores else Missing(why)
+    out["cluster.measured.cases"] = (", ".join(sorted({f"{r['dataset']} at {r['size']}" for r in measured}))
+                                     if measured else Missing(why))
+    out["cluster.measured.algorithms"] = (", ".join(sorted({r["algorithm"] for r in measured})) if measured
+                                          else Missing(why))
+    checked = [r for r in rows if r.get("network") == "shared-memory" and _float(r.get("error_pct")) is not None]
+    for n in (1, 2, 4):
+        errs = [abs(_float(r["error_pct"])) for r in checked if r.get("processes") == str(n)]
+        out[f"cluster.error.p{n}.median"] = _fmt(statistics.median(errs), 0) if errs else Missing(why)
+        out[f"cluster.error.p{n}.max"] = _fmt(max(errs), 0) if errs else Missing(why)
+    berrs = [abs(v) for v in (_float(r.get("bytes_error_pct")) for r in checked) if v is not None]
+    out["cluster.bytes_error.max"] = _fmt(max(berrs), 0) if berrs else Missing(why)
+    if rows:
+        out["cluster.model.max_processes"] = str(max(int(r["processes"]) for r in rows))
+    else:
+        out["cluster.model.max_processes"] = Missing(why)
+    top = max((int(r["processes"]) for r in rows), default=0)
+    groups: dict[tuple[str, ...], list[dict[str, str]]] = {}
+    for r in rows:
+        if r.get("network") in CLUSTER_NETWORKS and _float(r.get("predicted_frame_s")) is not None:
+            groups.setdefault((r["network"], r["mode"], r["balance"], r["dataset"], r["size"], r["algorithm"]),
+                              []).append(r)
+    for net in CLUSTER_NETWORKS:
+        for mode, short in CLUSTER_MODES.items():
+            base = f"cluster.{net}.{short}"
+            p_half, eff_top, comm_p, share_top, gain, best_items = [], [], [], [], [], []
+            for bal in CLUSTER_BALANCES:
+                for key, g in groups.items():
+                    if key[:3] != (net, mode, bal):
+                        continue
+                    g = sorted(g, key=lambda r: int(r["processes"]))
+                    eff = [(int(r["processes"]), _float(r["predicted_efficiency"])) for r in g]
+                    p_half.append(max(n for n, e in eff if e is not None and e >= 0.5))
+                    last = g[-1]
+                    if int(last["processes"]) == top:
+                        eff_top.append(_float(last["predicted_efficiency"]))
+                        share_top.append(100 * _float(last["communication_share"]))
+                    dom = [int(r["processes"]) for r in g if (_float(r.get("communication_share")) or 0) > 0.5]
+                    comm_p.append(min(dom) if dom else None)
+                    if bal == "dynamic":
+                        stat = groups.get((net, mode, "static", *key[3:]), [])
+                        st = {int(r["processes"]): _float(r["predicted_frame_s"]) for r in stat}
+                        gain += [st[int(r["processes"])] / _float(r["predicted_frame_s"]) for r in g
+                                 if int(r["processes"]) in st and int(r["processes"]) <= int(r["items"])]
+                        best_items.append(_float(last["item_seconds_total"]) / _float(last["largest_item_s"]))
+            _span(out, f"{base}.p_half", [float(v) for v in p_half], 0, why)
+            _span(out, f"{base}.eff_top", [v for v in eff_top if v is not None], 3, why)
+            _span(out, f"{base}.comm_share_top", share_top, 0, why)
+            doms = [v for v in comm_p if v is not None]
+            out[f"{base}.comm_dominates_p"] = (str(min(doms)) if doms else f"none up to {top}") if comm_p else Missing(why)
+            _span(out, f"{base}.dynamic_gain", gain, 2, why)
+            _span(out, f"{base}.item_bound", best_items, 0, why)
+    items = {}
+    for r in rows:
+        if r.get("network") == "10GbE" and r.get("processes") == "1":
+            items.setdefault(r["mode"], []).append(int(r["items"]))
+    for mode, short in CLUSTER_MODES.items():
+        _span(out, f"cluster.items.{short}", [float(v) for v in items.get(mode, [])], 0, why)
+    cap = _read_csv(cap_path) if cap_path.is_file() else []
+    for alg in ("vfray", "evfray", "evfray-fast"):
+        for basis, short in (("ledger", "ledger"), ("peak RSS", "rss")):
+            sel = [r for r in cap if r.get("algorithm") == alg and r.get("basis") == basis
+                   and _float(r.get("largest_tets")) is not None]
+            key = f"cluster.capacity.{alg}.{short}"
+            reason = why if not cap else f"{alg} ({basis}) not in {cap_path.name}"
+            out[f"{key}.tets"] = _big(_float(sel[0]["largest_tets"])) if sel else Missing(reason)
+            out[f"{key}.bytes_per_tet"] = _fmt(_float(sel[0]["bytes_per_tet"]), 0) if sel else Missing(reason)
+            out[f"{key}.replicated_mib"] = _fmt(_float(sel[0]["replicated_mib"]), 0) if sel else Missing(reason)
+    out["cluster.capacity.nodes"] = cap[0]["nodes"] if cap else Missing(why)
+    out["cluster.capacity.node_gib"] = cap[0]["node_gib"] if cap else Missing(why)
+    return out
+
+
 def mesh_numbers(meshes_dir: Path) -> dict[str, Value]:
     infos = sorted(meshes_dir.glob("*.info.json")) if meshes_dir.is_dir() else []
     if not infos:
@@ -359,6 +474,7 @@ def collect(results: Path, tables: Iterable[str], figures: Iterable[str]) -> tup
     numbers |= performance_numbers(tables_dir)
     numbers |= peer_numbers(tables_dir)
     numbers |= scaling_numbers(tables_dir)
+    numbers |= cluster_numbers(tables_dir)
     numbers["run.tables"] = str(len(tables))
     numbers["run.figures"] = str(len(figures))
 

@@ -61,7 +61,10 @@ VOLATILE_NAMES = frozenset(
 # Tables whose numbers all derive from measured times.
 TIME_TABLES = frozenset({"table_7_3", "table_7_5", "evf_vs_teste_time", "time",
                          # the scaling stage's exponents, fitted to frame times
-                         "scaling_fits"})
+                         "scaling_fits",
+                         # the cluster stage: speedups over measured frame times; the model's
+                         # predictions from measured item costs, and the largest mesh from peak RSS
+                         "cluster", "cluster_model", "cluster_capacity"})
 # Tables whose text cells quote measured numbers (the claims' evidence): their numbers are masked,
 # the rest (statements, verdicts) compared.
 QUOTING_TABLES = frozenset({"claims"})

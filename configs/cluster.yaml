@@ -4,7 +4,10 @@
 # One job per (dataset, size, renderer) runs its 24 frames three rounds, so that a speedup is a
 # ratio of medians from one job. This machine has 2 cores: the 4-process rows share cores
 # (cores_shared in the table), and measure the scheduler rather than the scaling.
-# Outputs: results/cluster/ and results/tables/cluster.{csv,md,tex} (analysis/cluster.py).
+# Outputs: results/cluster/ and results/tables/cluster.{csv,md,tex} (analysis/cluster.py); the model of
+# 1 to 1,024 nodes fed with the one-process costs measured here, checked against the measured points:
+# results/tables/cluster_model.{csv,md,tex}, cluster_capacity.{csv,md,tex} and
+# results/figures/cluster_model.{pdf,png} (analysis/cluster_model.py, analysis/stages/cluster_model.py).
 #
 # Budget: 9 jobs per renderer of 72 frames each, about a second of MPI start-up a frame besides
 # the frame itself: about 40 minutes on an idle 2-core machine for the three renderers.
@@ -26,3 +29,6 @@ cluster:
   modes: [visible-faces, image-tiles]
   balances: [static, dynamic]
   repetitions: 3
+  model:
+    max_processes: 1024   # predicted for 1, 2, 4, ..., 1024 processes, one a node
+    node_memory_gib: 24   # a node's memory, for the object-space division's largest mesh

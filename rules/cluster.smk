@@ -45,3 +45,26 @@ rule cluster_table:
         S.log("cluster", "cluster_table", "cluster"),
     run:
         cluster.make_table(list(input), CTX.provenance, output.csv, log[0])
+
+
+# The model of many nodes (analysis/stages/cluster_model.py): every division and balance predicted
+# for 1 to cluster.model.max_processes processes on two networks from the jobs' one-process costs,
+# checked against the measured points; the object-space division's largest mesh.
+from analysis.stages import cluster_model as cluster_model_stage
+
+CLUS_MODEL = cluster_model_stage.parse_settings((config.get("cluster") or {}).get("model"))
+CLUS_MODEL_OUT = cluster_model_stage.output_paths(S.results)
+
+register_targets(lambda: cluster_model_stage.targets(CLUS.enabled, CLUS_MODEL, S.results))
+
+
+rule cluster_model:
+    input:
+        cluster.job_inputs(CLUS, S.results, CLUS_DATASETS),
+    output:
+        **CLUS_MODEL_OUT,
+    log:
+        S.log("cluster", "cluster_model", "cluster_model"),
+    run:
+        cluster_model_stage.make_outputs(list(input), CLUS.tile_size, CLUS.balances, CLUS_MODEL, CTX.provenance,
+                                         S.results, log[0])

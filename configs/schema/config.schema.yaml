@@ -418,11 +418,6 @@ properties:
       stage "scaling" (analysis/scaling/, `make scaling`): frame time and memory of each renderer as the
       mesh and the image grow, Callgrind's instructions and simulated misses a tet step, fitted exponents,
       into tables/scaling.{csv,md,tex}, tables/scaling_fits.{csv,md,tex} and figures/scaling.{pdf,png}
-  cluster:
-    description: >
-      stage "cluster" (analysis/cluster.py, `make cluster`): the VF family's frame divided between MPI
-      processes by tetcast-mpi (docs/cluster.md), every division and balance on each process count:
-      frame time, speedup, efficiency, load imbalance, bytes sent, memory per process, into tables/cluster.{csv,md,tex}
     type: object
     additionalProperties: false
     default: {}
@@ -442,8 +437,6 @@ properties:
       mesh_size: {type: integer, minimum: 1, maximum: 65536, default: 1024}
       image_meshes:
         description: the sweep against the image, each mesh at every size of sizes
-      datasets:
-        description: datasets to measure; empty leaves the stage out
         type: array
         uniqueItems: true
         items: {type: string, pattern: "^[a-z][a-z0-9-]*$"}
@@ -499,6 +492,26 @@ properties:
             uniqueItems: true
             items: {$ref: "#/$defs/algorithm"}
             default: []
+  cluster:
+    description: >
+      stage "cluster" (analysis/cluster.py, `make cluster`): the VF family's frame divided between MPI
+      processes by tetcast-mpi (docs/cluster.md), every division and balance on each process count:
+      frame time, speedup, efficiency, load imbalance, bytes sent, memory per process, into tables/cluster.{csv,md,tex}
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      datasets:
+        description: datasets to measure; empty leaves the stage out
+        type: array
+        uniqueItems: true
+        items: {type: string, pattern: "^[a-z][a-z0-9-]*$"}
+        default: []
+      sizes:
+        type: array
+        uniqueItems: true
+        items: {type: integer, minimum: 1, maximum: 65536}
+        default: []
       algorithms:
         type: array
         uniqueItems: true
@@ -540,6 +553,19 @@ properties:
         type: array
         items: {type: string}
         default: [--allow-run-as-root, --oversubscribe, --bind-to, none]
+      model:
+        description: >
+          the model of many nodes (analysis/cluster_model.py, analysis/stages/cluster_model.py): every division
+          and balance predicted for 1 to max_processes processes on a 10 Gb/s and a 100 Gb/s network from the
+          measured one-process costs, checked against the measured points, into tables/cluster_model.{csv,md,tex},
+          tables/cluster_capacity.{csv,md,tex} and figures/cluster_model.{pdf,png}
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          enabled: {type: boolean, default: true}
+          max_processes: {type: integer, minimum: 1, maximum: 1048576, default: 1024, description: "predicted up to this P (powers of two), one process a node"}
+          node_memory_gib: {type: number, exclusiveMinimum: 0, default: 24, description: "a node's memory, for the object-space division's largest mesh"}
   peers:
     description: >
       stage "peers" (analysis/peers/, `make peers`): the authors' EVF-Ray code and VTK's mappers timed beside
