@@ -12,6 +12,8 @@ register_targets(lambda: paper_stage.targets(CTX, PAPER))
 rule paper_numbers:
     input:
         **paper_stage.numbers_inputs(CTX),
+        # The cluster stage's model, where this config runs it (thesis.yaml): the paper shows it.
+        cluster_model=cluster_model_stage.targets(CLUS.enabled, CLUS_MODEL, S.results),
     output:
         PAPER.numbers,
     log:
@@ -23,6 +25,7 @@ rule paper_numbers:
 rule paper:
     input:
         **paper_stage.paper_inputs(CTX, PAPER),
+        cluster_model=cluster_model_stage.targets(CLUS.enabled, CLUS_MODEL, S.results),
     output:
         PAPER.pdf,
     log:

@@ -205,3 +205,22 @@ def test_the_rule_on_a_tiny_real_run(tmp_path: Path) -> None:
     # On one process the model is the measured parts added up; the frame's own overheads are in other_s.
     assert (checked[checked["processes"] == 1]["error_pct"].abs() < 25).all()
     assert set(cap["basis"]) == {"ledger", "peak RSS"} and cap[cap["basis"] == "ledger"]["largest_tets"].iloc[0] > 0
+
+
+def test_the_paper_numbers_of_the_cluster_section(tmp_path: Path) -> None:
+    from analysis import paper_numbers
+    absent = paper_numbers.cluster_numbers(tmp_path / "none")
+    assert isinstance(absent["cluster.error.p2.median"], paper_numbers.Missing)
+    assert "make cluster" in absent["cluster.100Gb.tiles.p_half.max"].reason
+    jobs = [hand_made_job(tmp_path / "a.json"), hand_made_job(tmp_path / "b.json", "post", 40_000, 80_000_000)]
+    df, cap, _ = stage.build_tables(jobs, 32, ("static", "dynamic"), stage.ModelSettings(max_processes=8),
+                                    lambda sha: PROV)
+    (tmp_path / "tables").mkdir()
+    df.to_csv(tmp_path / "tables" / "cluster_model.csv", index=False)
+    cap.to_csv(tmp_path / "tables" / "cluster_capacity.csv", index=False)
+    n = paper_numbers.cluster_numbers(tmp_path / "tables")
+    assert n["cluster.model.max_processes"] == "8" and n["cluster.items.tiles.max"] == "4"
+    # 4 tiles of 0.4, 0.2, 0.2, 0.2 s: no more than 1.0 / 0.4 = 2.5 processes can be used
+    assert n["cluster.10GbE.tiles.item_bound.max"] == "2" and n["cluster.10GbE.tiles.p_half.max"] == "2"
+    assert n["cluster.capacity.evfray.ledger.bytes_per_tet"] == "60"
+    assert isinstance(n["cluster.capacity.vfray.ledger.tets"], paper_numbers.Missing)
