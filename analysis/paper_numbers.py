@@ -62,7 +62,10 @@ OPTIONAL_TABLES = {"performance_summary": "run `make performance` (configs/perfo
                    "cluster_capacity": "run `make cluster` (configs/cluster.yaml)"}
 # Figures of such stages, likewise.
 OPTIONAL_FIGURES = {"scaling": "run `make scaling` (configs/scaling.yaml)",
-                    "cluster_model": "run `make cluster` (configs/cluster.yaml)"}
+                    "cluster_model_figure": "run `make cluster` (configs/cluster.yaml)"}
+# A figure whose key differs from its file's name: tables and figures share the paper's names, and
+# the cluster model's table and figure are both cluster_model.*.
+FIGURE_FILES = {"cluster_model_figure": "cluster_model"}
 PAPER_FIGURES = {
     "fig_7_1": "Figure 7.1",
     "fig_7_2": "Figure 7.2",
@@ -75,7 +78,7 @@ PAPER_FIGURES = {
     "fig_8_7": "Figure 8.7",
     "fig_time": "time figure, not in the thesis",
     "scaling": "scaling figure, not in the thesis",
-    "cluster_model": "cluster model figure, not in the thesis",
+    "cluster_model_figure": "cluster model figure, not in the thesis",
 }
 PROVENANCE = ("git_commit", "git_dirty", "config", "compiler", "cpu", "date")
 
@@ -491,7 +494,7 @@ def collect(results: Path, tables: Iterable[str], figures: Iterable[str]) -> tup
             table_files[t] = str(path.resolve())
     figure_files: dict[str, Value] = {}
     for f in PAPER_FIGURES:
-        path = results / "figures" / f"{f}.pdf"
+        path = results / "figures" / f"{FIGURE_FILES.get(f, f)}.pdf"
         if f in OPTIONAL_FIGURES and f not in figures:
             figure_files[f] = str(path.resolve()) if path.is_file() else Missing(f"not in the results: {OPTIONAL_FIGURES[f]}")
         elif f not in figures:

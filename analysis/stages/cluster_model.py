@@ -193,11 +193,16 @@ def _pick(df: pd.DataFrame) -> tuple[str, int]:
     return alg, int(df[df["algorithm"] == alg]["size"].max())
 
 
+SHORT = {"visible-faces": "faces", "image-tiles": "tiles"}
+
+
 def draw(df: pd.DataFrame, stem: str) -> list[str]:
+    """Predicted efficiency against P, a row per network and a column per dataset; the measured
+    efficiencies (grey, the marker of their line) and the model of this machine at them (crosses)."""
     ok = df.dropna(subset=["predicted_efficiency"]) if "predicted_efficiency" in df.columns else df.iloc[0:0]
     nets = list(NETWORKS)
     datasets = sorted(set(ok["dataset"])) if not ok.empty else ["(none)"]
-    fig, axes = figures.subplots(len(nets), len(datasets), figsize=(figures.PAGE_WIDTH_IN, 1.0 + 2.0 * len(nets)),
+    fig, axes = figures.subplots(len(nets), len(datasets), figsize=(figures.PAGE_WIDTH_IN, 1.2 + 2.0 * len(nets)),
                                  squeeze=False, layout=figures.LAYOUT)
     alg, size = _pick(ok) if not ok.empty else ("", 0)
     for i, net in enumerate(nets):
@@ -210,12 +215,14 @@ def draw(df: pd.DataFrame, stem: str) -> list[str]:
                 pred = g[g["network"] == net].sort_values("processes")
                 if pred.empty:
                     continue
-                style = dict(color="black", linestyle=figures.STYLES[k], linewidth=1)
-                ax.plot(pred["processes"], pred["predicted_efficiency"], marker=figures.MARKERS[k], markersize=3,
-                        fillstyle="none", label=f"{mode}, {bal}", **style)
-                meas = g[(g["network"] == "shared-memory")].dropna(subset=["measured_efficiency"])
-                ax.plot(meas["processes"], meas["measured_efficiency"], linestyle="none", marker=figures.MARKERS[k],
-                        markersize=6, color=figures.GREYS[1], label=f"{mode}, {bal}: measured")
+                ax.plot(pred["processes"], pred["predicted_efficiency"], color="black", linestyle=figures.STYLES[k],
+                        linewidth=1, marker=figures.MARKERS[k], markersize=3, fillstyle="none",
+                        label=f"{SHORT[mode]}, {bal}")
+                here = g[g["network"] == "shared-memory"].dropna(subset=["measured_efficiency"])
+                ax.plot(here["processes"], here["measured_efficiency"], linestyle="none", marker=figures.MARKERS[k],
+                        markersize=6, color=figures.GREYS[1], label="measured here")
+                ax.plot(here["processes"], here["predicted_efficiency"], linestyle="none", marker="x", markersize=5,
+                        color="black", label="model of this machine")
                 drawn = True
             if not drawn:
                 figures._gap(ax, f"no prediction for {d}")
@@ -223,14 +230,12 @@ def draw(df: pd.DataFrame, stem: str) -> list[str]:
             ax.set_ylim(0, 1.15)
             ax.tick_params(labelsize=7)
             ax.grid(True, color="0.85", linewidth=0.5)
-            figures.panel_label(ax, f"{d}, {NETWORKS[net].name}")
+            figures.panel_label(ax, f"{d}, {alg} {size}\u00b2, {net}")
             if i == len(nets) - 1:
-                ax.set_xlabel("processes (nodes)", fontsize=8)
+                ax.set_xlabel("processes (one a node)", fontsize=8)
             if j == 0:
                 ax.set_ylabel("efficiency", fontsize=8)
-    figures._legend_above(fig, [a for row in axes for a in row], columns=4)
-    fig.suptitle(f"{alg} at {size}\u00b2 pixels: model on two networks, measured points on this machine "
-                 "(shared memory)", fontsize=8) if alg else None
+    figures._legend_above(fig, [a for row in axes for a in row], columns=3)
     return figures.save(fig, stem, tight=False)
 
 
