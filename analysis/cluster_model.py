@@ -93,6 +93,10 @@ class FrameInputs:
     tiles: int  # tiles of pixels (the owners' unit in visible-faces, the items in image-tiles)
     assemble_s: float  # rank 0's cost of writing the gathered tiles into the image
     other_s: float = 0.0  # the rest of the measured one-process frame (its barriers, the report)
+    # What a process's first item costs beyond its one-process cost (cold caches, the frame's
+    # buffers touched first): paid once by every process but rank 0, whose first item is item 0 as
+    # on one process. Measured on several processes where they did not share a core.
+    first_item_extra_s: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -120,7 +124,8 @@ def static_loads(costs: Sequence[float], processes: int) -> np.ndarray:
     return np.concatenate([c, np.zeros(pad)]).reshape(-1, processes).sum(axis=0)
 
 
-def dynamic_loads(costs: Sequence[float], processes: int, net: Network) -> tuple[np.ndarray, np.ndarray]:
+def dynamic_loads(costs: Sequence[float], processes: int, net: Network,
+                  first_item_extra_s: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """(finish time, time spent asking) of each process under the dynamic balance: a process asks
     rank 0's counter for the next item when it is done with its last and gets the items in the
     order its requests reach the counter. A request costs a round trip to the counter (rank 0's own
@@ -134,6 +139,8 @@ def dynamic_loads(costs: Sequence[float], processes: int, net: Network) -> tuple
     heap = [(0.0 if r == 0 else one_way, r) for r in range(processes)]
     heapq.heapify(heap)
     counter_free, nxt = 0.0, 0
+    started = np.zeros(processes, dtype=bool)
+    started[0] = True  # rank 0's first item is item 0, whose one-process cost has the cold start in it
     while heap:
         arrive, r = heapq.heappop(heap)
         start = max(arrive, counter_free)
@@ -142,7 +149,8 @@ def dynamic_loads(costs: Sequence[float], processes: int, net: Network) -> tuple
         sent = arrive - (0.0 if r == 0 else one_way)
         waiting[r] += reply - sent
         if nxt < n:
-            done = reply + costs[nxt]
+            done = reply + costs[nxt] + (0.0 if started[r] else first_item_extra_s)
+            started[r] = True
             nxt += 1
             heapq.heappush(heap, (done + (0.0 if r == 0 else one_way), r))
         else:
@@ -193,9 +201,10 @@ def predict(f: FrameInputs, processes: int, balance: str, net: Network, cores: i
     costs = np.asarray(f.item_seconds, dtype=float)
     if balance == "static":
         loads = static_loads(costs, processes)
+        loads[1:min(processes, len(costs))] += f.first_item_extra_s
         finish, queue = loads, np.zeros(processes)
     elif balance == "dynamic":
-        finish, queue = dynamic_loads(costs, processes, net)
+        finish, queue = dynamic_loads(costs, processes, net, f.first_item_extra_s)
         loads = finish - queue
     else:
         raise ValueError(f"unknown balance {balance!r}")

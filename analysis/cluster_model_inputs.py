@@ -13,6 +13,8 @@ assemble_s            rank 0 writing the gathered tiles into the image (image ti
 and from the frames on several processes:
   image_bytes           the bytes of the tiles that are not all zero: what image tiles' static
                         balance sent to rank 0, scaled by P / (P - 1) for rank 0's own share
+  first_item_extra_s    what a process's first item cost beyond its one-process cost (the median
+                        over ranks but 0, on frames whose processes had a core each)
 """
 
 from __future__ import annotations
@@ -116,6 +118,26 @@ def _image_bytes(frames: Sequence[Mapping[str, Any]], size: int) -> tuple[float,
     return float(PIXEL_BYTES * size * size), "not measured: every pixel's 16 bytes (an upper bound)"
 
 
+def _first_item_extra(items: Sequence[float], frames: Sequence[Mapping[str, Any]], cores: int | None) -> float:
+    """Median over the frames on several processes that had a core each, and over their ranks but 0,
+    of a rank's first item's seconds less that item's one-process seconds, scaled by how much
+    slower the rank's later items ran than on one process (a machine busy with other work slows
+    every item; the first item's extra is what is left). 0 if none, or if less."""
+    extra = []
+    for f in frames:
+        n = int(f["processes"])
+        if n < 2 or (cores and n > cores):
+            continue
+        for r in f["ranks"][1:]:
+            ids, secs = [int(i) for i in r.get("item_ids") or []], [float(x) for x in r.get("item_seconds") or []]
+            if not ids or len(ids) != len(secs) or not all(0 <= i < len(items) for i in ids):
+                continue
+            later = sum(items[i] for i in ids[1:])
+            slower = sum(secs[1:]) / later if later > 0 else 1.0
+            extra.append(secs[0] - items[ids[0]] * slower)
+    return max(0.0, _median(extra)) if extra else 0.0
+
+
 def cases_of_job(path: str, tile_size: int) -> list[FrameCase]:
     job = json.loads(Path(path).read_text(encoding="utf-8"))
     try:
@@ -152,7 +174,7 @@ def cases_of_job(path: str, tile_size: int) -> list[FrameCase]:
                               - float(f["ranks"][0].get("idle_s", 0.0))) for f in ones])
         inputs = FrameInputs(mode=mode, item_seconds=items, setup_s=setup, runs=runs, composite_s_per_run=composite,
                              image_bytes=image_bytes, tiles=tiles, assemble_s=assemble if mode == "image-tiles" else
-                             0.0, other_s=other)
+                             0.0, other_s=other, first_item_extra_s=_first_item_extra(items, mine, cores))
         groups: dict[tuple[int, str], list[Mapping[str, Any]]] = {}
         for f in mine:
             groups.setdefault((int(f["processes"]), f["balance"]), []).append(f)

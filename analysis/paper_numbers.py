@@ -385,8 +385,16 @@ def cluster_numbers(tables_dir: Path) -> dict[str, Value]:
         errs = [abs(_float(r["error_pct"])) for r in checked if r.get("processes") == str(n)]
         out[f"cluster.error.p{n}.median"] = _fmt(statistics.median(errs), 0) if errs else Missing(why)
         out[f"cluster.error.p{n}.max"] = _fmt(max(errs), 0) if errs else Missing(why)
+    for n in (2, 4):
+        errs = [abs(v) for v in (_float(r.get("speedup_error_pct")) for r in checked if r.get("processes") == str(n))
+                if v is not None]
+        out[f"cluster.speedup_error.p{n}.median"] = _fmt(statistics.median(errs), 0) if errs else Missing(why)
+        out[f"cluster.speedup_error.p{n}.max"] = _fmt(max(errs), 0) if errs else Missing(why)
+    stretch = [v for v in (_float(r.get("machine_stretch")) for r in checked if r.get("processes") == "1")
+               if v is not None]
+    _span(out, "cluster.machine_stretch", stretch, 2, why)
     berrs = [abs(v) for v in (_float(r.get("bytes_error_pct")) for r in checked) if v is not None]
-    out["cluster.bytes_error.max"] = _fmt(max(berrs), 0) if berrs else Missing(why)
+    out["cluster.bytes_error.max"] = _fmt(max(berrs), 1) if berrs else Missing(why)
     if rows:
         out["cluster.model.max_processes"] = str(max(int(r["processes"]) for r in rows))
     else:

@@ -37,7 +37,8 @@ GIB = 1024.0**3
 SLURM_MISSING = ("no SLURM job of the cluster stage in this run (its jobs ran mpirun locally; "
                  "make test-slurm times one srun frame of the CI config, which has no cluster stage)")
 LATEX_COLUMNS = ("dataset", "size", "algorithm", "mode", "balance", "network", "processes", "predicted_frame_s",
-                 "predicted_efficiency", "communication_share", "measured_frame_s", "error_pct")
+                 "predicted_efficiency", "communication_share", "measured_frame_s", "error_pct", "speedup_error_pct",
+                 "bytes_error_pct")
 CAPACITY_LATEX = ("algorithm", "basis", "bytes_per_tet", "replicated_mib", "nodes", "node_gib", "largest_tets")
 
 
@@ -94,7 +95,7 @@ def _rows_of_case(c: FrameCase, balances: Sequence[str], m: ModelSettings, prov:
                 pr = predict(f, n, b, net, cores=cores)
                 row = {**key, "balance": b, **_network_columns(name, net), "processes": n, "items": items,
                        "item_seconds_total": float(sum(f.item_seconds)), "largest_item_s": float(max(f.item_seconds)),
-                       "setup_s": f.setup_s,
+                       "setup_s": f.setup_s, "first_item_extra_s": f.first_item_extra_s,
                        "processes_exceed_items": n > items, "predicted_frame_s": pr.frame_s,
                        "predicted_speedup": one[name].frame_s / pr.frame_s,
                        "predicted_efficiency": one[name].frame_s / pr.frame_s / n,
@@ -104,6 +105,14 @@ def _rows_of_case(c: FrameCase, balances: Sequence[str], m: ModelSettings, prov:
                        "compositing_share": pr.composite_s / pr.frame_s,
                        "predicted_bytes_sent": pr.bytes_sent, "predicted_load_imbalance": pr.load_imbalance}
                 point = measured.get((n, b)) if name == "shared-memory" else None
+                if point is not None and m1 is not None:
+                    # The items' costs are per-item medians over the one-process frames: close to their
+                    # cost on an idle machine. A machine busy with other work stretches every measured
+                    # frame; the speedup over the same run's one process divides that stretch out.
+                    row.update({"machine_stretch": m1.frame_s / one[name].frame_s,
+                                "measured_speedup": m1.frame_s / point.frame_s,
+                                "speedup_error_pct": 100.0 * ((one[name].frame_s / pr.frame_s)
+                                                              / (m1.frame_s / point.frame_s) - 1.0)})
                 if point is not None:
                     row.update({"measured_frame_s": point.frame_s, "measured_bytes_sent": point.bytes_sent,
                                 "measured_efficiency": (m1.frame_s / point.frame_s / n) if m1 else None,

@@ -227,3 +227,27 @@ def test_the_paper_numbers_of_the_cluster_section(tmp_path: Path) -> None:
     assert n["cluster.10GbE.tiles.item_bound.max"] == "2" and n["cluster.10GbE.tiles.p_half.max"] == "2"
     assert n["cluster.capacity.evfray.ledger.bytes_per_tet"] == "60"
     assert isinstance(n["cluster.capacity.vfray.ledger.tets"], paper_numbers.Missing)
+
+
+def test_every_process_but_rank_0_pays_the_measured_first_item_extra_once() -> None:
+    f = frame_inputs([1.0] * 8, first_item_extra_s=0.25)
+    assert list(static_loads(f.item_seconds, 4)) == [2.0] * 4
+    p = predict(f, 4, "static", FREE)
+    assert p.compute_s == pytest.approx(2.25)
+    finish, _ = dynamic_loads(f.item_seconds, 2, FREE, 0.25)
+    assert sorted(finish) == pytest.approx([4.0, 4.25])  # rank 0 takes 4 items, rank 1 4 items and the extra once
+
+
+
+def test_the_first_item_extra_is_measured_where_processes_had_a_core_each(tmp_path: Path) -> None:
+    job = json.loads(Path(hand_made_job(tmp_path / "j.json")).read_text())
+    for f in job["frames"]:
+        if f["processes"] == 2 and f["mode"] == "image-tiles":
+            f["ranks"][1]["item_seconds"][0] = 0.3  # item 1: 0.2 s on one process
+    (tmp_path / "j.json").write_text(json.dumps(job))
+    cases = {c.mode: c for c in cases_of_job(str(tmp_path / "j.json"), 32)}
+    assert cases["image-tiles"].inputs.first_item_extra_s == pytest.approx(0.1)
+    assert cases["visible-faces"].inputs.first_item_extra_s == pytest.approx(0.0)
+    job["cores"] = 1  # two processes on one core: their items' seconds are the scheduler's, not used
+    (tmp_path / "j.json").write_text(json.dumps(job))
+    assert {c.inputs.first_item_extra_s for c in cases_of_job(str(tmp_path / "j.json"), 32)} == {0.0}
