@@ -393,12 +393,18 @@ def cluster_numbers(tables_dir: Path) -> dict[str, Value]:
     stretch = [v for v in (_float(r.get("machine_stretch")) for r in checked if r.get("processes") == "1")
                if v is not None]
     _span(out, "cluster.machine_stretch", stretch, 2, why)
+    imb = [abs(_float(r["predicted_load_imbalance"]) - _float(r["measured_load_imbalance"])) for r in checked
+           if _float(r.get("predicted_load_imbalance")) is not None and _float(r.get("measured_load_imbalance")) is not None]
+    out["cluster.imbalance_error.max"] = _fmt(max(imb), 2) if imb else Missing(why)
     berrs = [abs(v) for v in (_float(r.get("bytes_error_pct")) for r in checked) if v is not None]
     out["cluster.bytes_error.max"] = _fmt(max(berrs), 1) if berrs else Missing(why)
     if rows:
         out["cluster.model.max_processes"] = str(max(int(r["processes"]) for r in rows))
     else:
         out["cluster.model.max_processes"] = Missing(why)
+    comp = [_float(r.get("compositing_share")) for r in rows if r.get("network") in CLUSTER_NETWORKS]
+    comp = [100 * v for v in comp if v is not None]
+    out["cluster.compositing_share.max"] = _fmt(max(comp), 1) if comp else Missing(why)
     top = max((int(r["processes"]) for r in rows), default=0)
     groups: dict[tuple[str, ...], list[dict[str, str]]] = {}
     for r in rows:
@@ -435,6 +441,27 @@ def cluster_numbers(tables_dir: Path) -> dict[str, Value]:
             out[f"{base}.comm_dominates_p"] = (str(min(doms)) if doms else f"none up to {top}") if comm_p else Missing(why)
             _span(out, f"{base}.dynamic_gain", gain, 2, why)
             _span(out, f"{base}.item_bound", best_items, 0, why)
+    # Which division keeps an efficiency of one half to more processes: per case (dataset, size,
+    # renderer) the better balance of each division, then the division that wins more cases.
+    for net in CLUSTER_NETWORKS:
+        wins = {"visible-faces": 0, "image-tiles": 0}
+        cases = {k[3:] for k in groups if k[0] == net}
+        for case in cases:
+            best = {}
+            for mode in CLUSTER_MODES:
+                reach = [max((int(r["processes"]) for r in groups.get((net, mode, b, *case), [])
+                              if (_float(r["predicted_efficiency"]) or 0) >= 0.5), default=0) for b in CLUSTER_BALANCES]
+                best[mode] = max(reach)
+            if best["visible-faces"] != best["image-tiles"]:
+                wins[max(best, key=best.get)] += 1
+        if not cases:
+            out[f"cluster.{net}.further"] = Missing(why)
+        elif wins["visible-faces"] == wins["image-tiles"]:
+            out[f"cluster.{net}.further"] = "neither division"
+        else:
+            winner = max(wins, key=wins.get)
+            out[f"cluster.{net}.further"] = (f"{'groups of visible faces' if winner == 'visible-faces' else 'image tiles'}"
+                                             f" (in {wins[winner]} of {len(cases)} cases)")
     items = {}
     for r in rows:
         if r.get("network") == "10GbE" and r.get("processes") == "1":

@@ -29,6 +29,7 @@ import numpy as np
 import pandas as pd
 
 from analysis import figures, tables
+from analysis.atomic import write_text
 from analysis.cluster_model import NETWORKS, SHARED_MEMORY, Network, largest_mesh_tets, powers_of_two, predict
 from analysis.cluster_model_inputs import FrameCase, cases_of_job
 from analysis.provenance import Provenance
@@ -254,7 +255,16 @@ def latex_rows(df: pd.DataFrame, max_processes: int) -> pd.DataFrame:
         return df
     keep = df["error_pct"].notna() if "error_pct" in df.columns else pd.Series(False, index=df.index)
     keep |= (df["network"] != "shared-memory") & (df["processes"] == max_processes)
-    return df[keep]
+    out = df[keep].copy()
+    # Three significant figures in print: the CSV and Markdown keep every digit.
+    for col in ("predicted_frame_s", "measured_frame_s"):
+        if col in out.columns:
+            out[col] = out[col].map(lambda v: float(f"{v:.3g}") if pd.notna(v) else v)
+    for col, digits in (("predicted_efficiency", 3), ("communication_share", 3), ("error_pct", 0),
+                        ("speedup_error_pct", 0), ("bytes_error_pct", 1)):
+        if col in out.columns:
+            out[col] = out[col].round(digits)
+    return out
 
 
 def make_outputs(job_files: Sequence[str], tile_size: int, balances: Sequence[str], m: ModelSettings,
@@ -269,10 +279,15 @@ def make_outputs(job_files: Sequence[str], tile_size: int, balances: Sequence[st
                        "with the model's error", label="tab:cluster_model",
                        latex_columns=[c for c in LATEX_COLUMNS if c in df.columns])
     # The paper's LaTeX holds only the checked points and the largest P (the CSV and Markdown hold all).
-    from analysis.atomic import write_text
     write_text(out["tex"], tables.to_latex(paper, "The model checked against the measured points (shared-memory "
                                            f"rows) and its prediction on {m.max_processes} nodes",
                                            "tab:cluster_model", [c for c in LATEX_COLUMNS if c in paper.columns]))
+    if not cap.empty:  # as precise as the estimate is: a tenth of a byte, three figures of tets
+        for col in ("bytes_per_tet", "replicated_mib"):
+            if col in cap.columns:
+                cap[col] = cap[col].round(1)
+        if "largest_tets" in cap.columns:
+            cap["largest_tets"] = cap["largest_tets"].map(lambda v: float(f"{v:.3g}") if pd.notna(v) else v)
     tables.write_table(cap, out["capacity_csv"][: -len(".csv")],
                        caption=f"The largest mesh {m.max_processes} nodes of {m.node_memory_gib:g} GiB hold with the "
                        "mesh divided between them (object space), per renderer", label="tab:cluster_capacity",
