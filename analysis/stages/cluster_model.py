@@ -250,11 +250,17 @@ def draw(df: pd.DataFrame, stem: str) -> list[str]:
 
 
 def latex_rows(df: pd.DataFrame, max_processes: int) -> pd.DataFrame:
-    """The rows the paper shows: the checked points and the prediction at the largest P."""
-    if df.empty or "network" not in df.columns:
+    """The rows the paper shows, of the figure's renderer (a page holds no more): the checked points
+    and the prediction at the largest P."""
+    if df.empty or "network" not in df.columns or "predicted_efficiency" not in df.columns:
         return df
+    ok = df.dropna(subset=["predicted_efficiency"])
+    if ok.empty:
+        return df
+    alg, _ = _pick(ok)
     keep = df["error_pct"].notna() if "error_pct" in df.columns else pd.Series(False, index=df.index)
     keep |= (df["network"] != "shared-memory") & (df["processes"] == max_processes)
+    keep &= df["algorithm"] == alg
     out = df[keep].copy()
     # Three significant figures in print: the CSV and Markdown keep every digit.
     for col in ("predicted_frame_s", "measured_frame_s"):
@@ -279,8 +285,10 @@ def make_outputs(job_files: Sequence[str], tile_size: int, balances: Sequence[st
                        "with the model's error", label="tab:cluster_model",
                        latex_columns=[c for c in LATEX_COLUMNS if c in df.columns])
     # The paper's LaTeX holds only the checked points and the largest P (the CSV and Markdown hold all).
-    write_text(out["tex"], tables.to_latex(paper, "The model checked against the measured points (shared-memory "
-                                           f"rows) and its prediction on {m.max_processes} nodes",
+    shown = ", ".join(sorted(set(paper["algorithm"]))) if "algorithm" in paper.columns else ""
+    write_text(out["tex"], tables.to_latex(paper, f"The model of {shown} checked against the measured points "
+                                           f"(shared-memory rows) and its prediction on {m.max_processes} nodes "
+                                           "(every renderer and P: results/tables/cluster_model.md)",
                                            "tab:cluster_model", [c for c in LATEX_COLUMNS if c in paper.columns]))
     if not cap.empty:  # as precise as the estimate is: a tenth of a byte, three figures of tets
         for col in ("bytes_per_tet", "replicated_mib"):
