@@ -347,7 +347,7 @@ CLUSTER_BALANCES = ("static", "dynamic")
 
 def _big(n: float) -> str:
     """A count too large to read in digits: millions or billions, two significant digits and more."""
-    for unit, scale in (("billion", 1e9), ("million", 1e6)):
+    for unit, scale in (("trillion", 1e12), ("billion", 1e9), ("million", 1e6)):
         if n >= scale:
             return f"{n / scale:,.0f} {unit}".replace(",", "{,}") if n >= 100 * scale else f"{n / scale:.1f} {unit}"
     return f"{n:,.0f}".replace(",", "{,}")
