@@ -21,6 +21,9 @@ DATA_DIR := $(abspath $(or $(TETCAST_DATA_DIR),../shared/datasets))
 VENV := .venv
 PY := $(VENV)/bin/python
 SNAKEMAKE := $(VENV)/bin/snakemake
+# Before a workflow run: the lock a killed run left is removed when no Snakemake runs here
+# (scripts/unlock_stale.py), so that a run stopped by SIGKILL resumes with the same command.
+UNLOCK_STALE := $(PY) scripts/unlock_stale.py $(SNAKEMAKE)
 
 BUILD := build
 BUILD_ASAN := build-asan
@@ -81,6 +84,7 @@ build-asan: bootstrap
 
 reproduce: build python build-cachestudy bootstrap-paper
 	$(call say,reproduce: workflow with $(CONFIG) into results/)
+	$(UNLOCK_STALE) --configfile $(CONFIG)
 	$(SNAKEMAKE) --configfile $(CONFIG) --cores $(JOBS)
 	@echo "reproduce: done; results are in results/ (see results/README.md)"
 
@@ -88,6 +92,7 @@ reproduce: build python build-cachestudy bootstrap-paper
 # reference -> results/tables/accuracy.{csv,md,tex}, results/figures/accuracy_pareto.{pdf,png}.
 accuracy: build
 	$(call say,accuracy: workflow with configs/accuracy.yaml into results/)
+	$(UNLOCK_STALE) --configfile configs/accuracy.yaml
 	$(SNAKEMAKE) --configfile configs/accuracy.yaml --cores $(JOBS)
 
 # Hexahedral grids as they are against their 5-tet split (docs/hex.md): blunt, post and
@@ -96,8 +101,19 @@ hex: build
 	$(call say,hex: analysis/hex_compare.py into results/)
 	$(PY) -m analysis.hex_compare --tetcast $(BUILD)/bin/tetcast --data-dir $(DATA_DIR) --size 512
 
+# test-slurm mostly waits (each SLURM job's start-up and Snakemake's status polls), so it runs beside
+# the fuzz run and the perf gate, which keep both cores busy; its output goes to a log shown after.
 test: build python build-asan build-perfinject build-cachestudy
-	$(MAKE) --no-print-directory test-cpp test-asan test-python test-workflow test-fuzz test-perf test-slurm
+	$(MAKE) --no-print-directory test-cpp test-asan test-python test-workflow
+	@log=$$(mktemp /tmp/tetcast-test-slurm.XXXXXX); \
+	printf '\n==> [%s] test-slurm: started beside test-fuzz and test-perf (its output: %s, shown when it ends)\n' \
+	  "$$(date +%T)" "$$log"; \
+	bash scripts/test-slurm.sh >"$$log" 2>&1 & slurm_pid=$$!; \
+	status=0; $(MAKE) --no-print-directory test-fuzz test-perf || status=$$?; \
+	slurm_status=0; wait $$slurm_pid || slurm_status=$$?; \
+	printf '\n==> [%s] test-slurm: ended (exit %s); its output:\n' "$$(date +%T)" "$$slurm_status"; \
+	cat "$$log"; rm -f "$$log"; \
+	if [ $$status -ne 0 ] || [ $$slurm_status -ne 0 ]; then echo "test: a check failed (see above)"; exit 1; fi
 	@echo "test: every check passed"
 
 test-cpp:
@@ -156,6 +172,7 @@ bench-compare:
 .PHONY: performance
 performance: build bootstrap-peers
 	$(call say,performance: configs/performance.yaml into results/tables/performance.csv/.md/.tex)
+	$(UNLOCK_STALE) --configfile configs/performance.yaml
 	$(SNAKEMAKE) --configfile configs/performance.yaml --cores $(JOBS) results/tables/performance.csv results/tables/performance_summary.csv
 
 # How frame time and memory grow with the mesh (SPX and Blunt Fin refined up to 53 million tets) and
@@ -163,6 +180,7 @@ performance: build bootstrap-peers
 .PHONY: scaling
 scaling: build
 	$(call say,scaling: configs/scaling.yaml into results/tables/scaling.csv/.md/.tex and results/figures/scaling.pdf)
+	$(UNLOCK_STALE) --configfile configs/scaling.yaml
 	$(SNAKEMAKE) --configfile configs/scaling.yaml --cores $(JOBS) results/tables/scaling.csv
 # The cluster version (docs/cluster.md): the VF family's frame divided between MPI processes by
 # tetcast-mpi, every division and balance on 1, 2 and 4 processes (configs/cluster.yaml), and the
@@ -171,6 +189,7 @@ scaling: build
 .PHONY: cluster
 cluster: build
 	$(call say,cluster: configs/cluster.yaml into results/tables/cluster.csv/.md/.tex and the model of 1024 nodes)
+	$(UNLOCK_STALE) --configfile configs/cluster.yaml
 	$(SNAKEMAKE) --configfile configs/cluster.yaml --cores $(JOBS) results/tables/cluster.csv \
 	    results/tables/cluster_model.csv
 
@@ -187,6 +206,7 @@ bootstrap-peers: bootstrap
 
 peers: build bootstrap-peers
 	$(call say,peers: the peers stage of $(PEERS_CONFIG) into results/tables/peers.csv/.md/.tex)
+	$(UNLOCK_STALE) --configfile $(PEERS_CONFIG)
 	$(SNAKEMAKE) --configfile $(PEERS_CONFIG) --cores $(JOBS) results/tables/peers.csv
 
 # Lint, a dry run of every config and a real run of the CI config, each into an empty scratch results

@@ -30,6 +30,9 @@ from typing import Any
 from analysis.cluster_model import PIXEL_BYTES, FrameInputs
 
 
+MODELLED_MODES = ("visible-faces", "image-tiles")
+
+
 class ModelInputError(ValueError):
     """A cluster job's record lacks what the model needs."""
 
@@ -152,7 +155,9 @@ def cases_of_job(path: str, tile_size: int) -> list[FrameCase]:
                     for m in ("visible-faces", "image-tiles")}
     assemble = _median(exchange_one["image-tiles"]) if exchange_one["image-tiles"] else 0.0
     out = []
-    for mode in sorted({f["mode"] for f in frames}):
+    # The image-space divisions; mesh-parts frames (the object-space division) are not modelled:
+    # their items are whole parts, and what the model says of them is the largest mesh they hold.
+    for mode in sorted({f["mode"] for f in frames} & set(MODELLED_MODES)):
         mine = [f for f in ok if f["mode"] == mode]
         ones = [f for f in mine if int(f["processes"]) == 1]
         base = {"dataset": dataset, "size": size, "algorithm": algorithm, "mode": mode, "cores": cores}

@@ -251,3 +251,11 @@ def test_the_first_item_extra_is_measured_where_processes_had_a_core_each(tmp_pa
     job["cores"] = 1  # two processes on one core: their items' seconds are the scheduler's, not used
     (tmp_path / "j.json").write_text(json.dumps(job))
     assert {c.inputs.first_item_extra_s for c in cases_of_job(str(tmp_path / "j.json"), 32)} == {0.0}
+
+
+def test_mesh_parts_frames_are_not_modelled(tmp_path: Path) -> None:
+    job = json.loads(Path(hand_made_job(tmp_path / "j.json")).read_text())
+    extra = [dict(f, mode="mesh-parts", balance="none") for f in job["frames"] if f["mode"] == "visible-faces"]
+    job["frames"] += extra
+    (tmp_path / "j.json").write_text(json.dumps(job))
+    assert {c.mode for c in cases_of_job(str(tmp_path / "j.json"), 32)} == {"visible-faces", "image-tiles"}
