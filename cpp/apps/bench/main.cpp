@@ -6,8 +6,9 @@
 //   tetcast-bench --case evfray:results/meshes/spx2.tcm:512 [--case ...] [--scene S] [--set K=V]
 //
 // A case's algorithm may carry its own thread count and work split, ALGORITHM@tN or
-// ALGORITHM@tN-tiles (threads=N, and work_split.mode=image-tiles), over the --set overrides: so one
-// process can time one and two threads interleaved, and their ratio comes from one run.
+// ALGORITHM@tN-tiles (threads=N, and work_split.mode=image-tiles), and -scalar after either (simd=off:
+// evfray-fast's one-ray-at-a-time walk), over the --set overrides: so one process can time one and two
+// threads, or the two walks, interleaved, and their ratio comes from one run.
 //
 // The JSON context carries the git commit, compiler, flags and each mesh's sha256.
 #include <benchmark/benchmark.h>
@@ -35,24 +36,27 @@ namespace {
 struct BenchCase {
   std::string algorithm, mesh_path;
   int size = 512;
-  std::string variant;  // "" or "t<threads>" or "t<threads>-tiles"
+  std::string variant;  // "" or "t<threads>", then "-tiles", then "-scalar"
   int threads = 0;      // 0: the scene's
   bool tiles = false;
+  bool scalar = false;  // simd=off: evfray-fast's scalar walk beside its lanes in one process
 };
 
-// ALGORITHM@tN[-tiles] -> threads and split (the case's own overrides).
+// ALGORITHM@tN[-tiles][-scalar] -> threads, split and walk (the case's own overrides).
 void ParseVariant(const std::string& text, BenchCase& c) {
   const auto at = c.algorithm.find('@');
   if (at == std::string::npos) return;
   c.variant = c.algorithm.substr(at + 1);
   c.algorithm.resize(at);
   std::string_view v = c.variant;
+  if (v.ends_with("-scalar")) c.scalar = true, v.remove_suffix(7);
   if (v.ends_with("-tiles")) c.tiles = true, v.remove_suffix(6);
   const char* end = v.data() + v.size();
   const bool ok = v.size() >= 2 && v[0] == 't' && std::from_chars(v.data() + 1, end, c.threads).ptr == end;
   if (!ok || c.threads < 1 || c.threads > 1024)
     throw InputError("--case", text,
-                     "the variant after '@' must be tN or tN-tiles with N in [1, 1024], e.g. evfray@t2-tiles");
+                     "the variant after '@' must be tN, tN-tiles, tN-scalar or tN-tiles-scalar with N in [1, 1024], "
+                     "e.g. evfray@t2-tiles");
 }
 
 BenchCase ParseCase(const std::string& text) {
@@ -89,6 +93,7 @@ void RunCase(benchmark::State& state, BenchCase c, std::string scene_name, std::
   overrides.push_back("image.height=" + std::to_string(c.size));
   if (c.threads > 0) overrides.push_back("threads=" + std::to_string(c.threads));
   if (c.tiles) overrides.push_back("work_split.mode=image-tiles");
+  if (c.scalar) overrides.push_back("simd=off");
   std::string scene_file = scene_name;
   if (scene_file.empty()) {
     scene_file = dir + "/" + MeshName(c.mesh_path) + ".yaml";

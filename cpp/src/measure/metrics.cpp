@@ -28,7 +28,8 @@ nlohmann::json SceneJson(const Scene& s) {
           {"threads", s.threads},
           {"work_split", ToString(s.work_split)},
           {"tile_size", s.tile_size},
-          {"zsweep_bands", s.zsweep_bands}};
+          {"zsweep_bands", s.zsweep_bands},
+          {"simd", s.simd ? "auto" : "off"}};
 }
 
 nlohmann::json StatsJson(const FrameStats& st) {

@@ -167,7 +167,7 @@ void Apply(Scene& s, const YAML::Node& root, const std::string& file, const std:
   CheckKeys(root,
             {"extends", "description", "camera", "image", "background", "transfer_function", "scalar_range",
              "length_unit", "extinction_scale", "integrator", "termination_opacity", "precision", "degenerate",
-             "quantize", "threads", "work_split", "zsweep_bands", "max_steps_per_ray", "visible_face_subset"},
+             "quantize", "threads", "work_split", "zsweep_bands", "simd", "max_steps_per_ray", "visible_face_subset"},
             file, "");
   if (root["extends"]) {
     if (depth > 8) throw InputError(file, "extends", "chain is too deep (a cycle?)");
@@ -282,6 +282,7 @@ void Apply(Scene& s, const YAML::Node& root, const std::string& file, const std:
     s.zsweep_bands = As<int>(root["zsweep_bands"], file, "zsweep_bands");
     if (s.zsweep_bands < 0 || s.zsweep_bands > 65536) throw InputError(file, "zsweep_bands", "must be in [0, 65536]");
   }
+  if (root["simd"]) s.simd = AsEnum<bool>(root["simd"], {{"auto", true}, {"off", false}}, file, "simd");
   if (root["visible_face_subset"]) {
     const YAML::Node v = root["visible_face_subset"];
     CheckKeys(v, {"count", "max_crossings"}, file, "visible_face_subset");

@@ -64,6 +64,7 @@ struct Scene {
   int tile_size = 32;                               // work_split.tile_size (pixels per side)
   WorkBalance work_balance = WorkBalance::kDynamic;  // work_split.balance (tetcast-mpi only)
   int zsweep_bands = 0;  // ZSweep only: horizontal bands of the image; 0: 1 on 1 thread, 4 per thread
+  bool simd = true;      // simd: auto (evfray-fast's walk on AVX2 lanes where built) or off (one ray at a time)
   long max_steps_per_ray = 0;        // 0: automatic (a bound derived from the mesh size)
   int face_subset = 0;               // visible_face_subset.count (VF family; 0: all faces)
   long subset_max_crossings = 200;   // visible_face_subset.max_crossings

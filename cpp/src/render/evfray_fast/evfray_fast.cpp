@@ -31,6 +31,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/error.h"
@@ -38,6 +39,7 @@
 #include "core/parallel.h"
 #include "integrate/psi_integrator.h"
 #include "integrate/thesis_integrator.h"
+#include "render/evfray_fast/evfray_fast_lanes.h"
 #include "render/evfray_fast/evfray_fast_model.h"
 #include "render/evfray_fast/evfray_fast_segment.h"
 #include "render/frame/face_raster.h"
@@ -77,6 +79,7 @@ struct Variant {
 // share a line that both cores write.
 struct alignas(64) Counters {
   uint64_t crossings = 0, entries = 0, ties = 0, zero_length = 0, step_bound = 0, no_weight = 0;
+  uint64_t lane_rounds = 0;  // rounds of the AVX2 lanes (evfray_fast_lanes.h); 0 for the scalar walk
   evf::Counters run;  // what the run output counts (re-entries)
 };
 
@@ -168,9 +171,63 @@ class EvfRayFastRenderer final : public Renderer {
   }
 
   // Every visible face, by one thread, or by `threads` taking groups of faces or image tiles
-  // (options_.work_split) from a shared counter.
+  // (options_.work_split) from a shared counter, each worker's rays walked on AVX2 lanes
+  // (evfray_fast_lanes.h) where the build has them and the scene allows (simd), else one by one.
   template <typename Policy>
   void TraceAll(int threads, Image& image, const Policy& policy) {
+#ifdef TETCAST_EVFFAST_LANES
+    if constexpr (std::is_same_v<Real, float>) {
+      if (options_.simd && FitsLanes(verts_.size(), model_.tets.size())) {
+        using Lanes = LaneWalk<Policy, Counters, AddRun>;
+        std::vector<Lanes> walks;
+        walks.reserve(workers_.size());
+        for (Counters& n : workers_)
+          walks.emplace_back(model_.tets.data(), verts_.data(), frame_->length_scale,
+                             frame_->scene.termination_opacity, frame_->max_steps_per_ray, policy, n,
+                             AddRun{&out_, &image, &n.run});
+        TraceWith(threads, walks);
+        return;
+      }
+    }
+#endif
+    std::vector<ScalarWalk<Policy>> walks;
+    for (Counters& n : workers_) walks.push_back({this, &policy, &n, &image});
+    TraceWith(threads, walks);
+  }
+
+  // Takes each ended run into the frame's output (the lanes' Finish).
+  struct AddRun {
+    evf::RunOutput* out;
+    Image* image;
+    evf::Counters* run;
+    void operator()(uint32_t pixel, const evf::RunResult& r, const RayAccumulator& acc) const {
+      out->Add(*image, pixel, r, acc, *run);
+    }
+  };
+
+  // The walk of one ray at a time, as soon as the rasterizer gives it (the lanes' interface:
+  // Push a ray; Run what is waiting; Drain before the worker's item of work ends).
+  template <typename Policy>
+  struct ScalarWalk {
+    EvfRayFastRenderer* self;
+    const Policy* policy;
+    Counters* n;
+    Image* image;
+    void Push(const RayStart<Real>& s) {
+      RayAccumulator acc;
+      const evf::RunResult r = self->Walk(s.tet, s.a, s.b, s.c, s.wa, s.wb, s.wc, s.px, s.py, s.z, s.t,
+                                          self->frame_->max_steps_per_ray, *policy, acc, *n);
+      self->out_.Add(*image, s.pixel, r, acc, n->run);
+    }
+    void Run() {}
+    void Drain() {}
+  };
+
+  // TraceAll's split of the work, for either walk. A worker drains its walk at the end of each
+  // item it takes (a group of faces, a tile), so that every run of an item is in the output when
+  // the item ends (a tile's pixels are its worker's alone while it holds the tile).
+  template <typename Walk>
+  void TraceWith(int threads, std::vector<Walk>& walks) {
     const std::size_t n = visible_.size();
     const TileRect whole{0, 0, width_, height_};
     auto build_tiles = [&] {
@@ -183,10 +240,15 @@ class EvfRayFastRenderer final : public Renderer {
       if (options_.work_split == WorkSplit::kImageTiles) {
         build_tiles();
         RenderTilesOfPart(*part, tiles_, [&](uint32_t i, const TileRect& rect) {
-          TraceFace(visible_[i], rect, workers_[0], image, policy);
+          TraceFace(visible_[i], rect, workers_[0], walks[0]);
+          walks[0].Drain();
         });
       } else {
-        RenderGroupsOfPart(*part, n, [&](std::size_t i) { TraceFace(visible_[i], whole, workers_[0], image, policy); });
+        RenderGroupsOfPart(*part, n, [&](std::size_t i) {
+          TraceFace(visible_[i], whole, workers_[0], walks[0]);
+          if ((i + 1) % FramePart::kFacesPerGroup == 0 || i + 1 == n) walks[0].Drain();
+          else walks[0].Run();
+        });
       }
       return;
     }
@@ -196,22 +258,32 @@ class EvfRayFastRenderer final : public Renderer {
     if (progress && options_.work_split != WorkSplit::kImageTiles) progress->Start(n, "visible faces");
     if (threads == 1) {
       for (std::size_t i = 0; i < n; ++i) {
-        TraceFace(visible_[i], whole, workers_[0], image, policy);
+        TraceFace(visible_[i], whole, workers_[0], walks[0]);
+        walks[0].Run();
         if (progress) progress->Add();
       }
+      walks[0].Drain();
       return;
     }
     if (options_.work_split == WorkSplit::kImageTiles) {
       build_tiles();
-      ForEachTileFace(tiles_, threads, [&](uint32_t i, const TileRect& rect, int worker) {
-        TraceFace(visible_[i], rect, workers_[worker], image, policy);
+      ParallelFor(tiles_.NumTiles(), threads, [&](std::size_t tile, int worker) {  // ForEachTileFace, drained per tile
+        const TileRect rect = tiles_.Rect(tile);
+        for (const uint32_t i : tiles_.Faces(tile)) {
+          TraceFace(visible_[i], rect, workers_[worker], walks[worker]);
+          walks[worker].Run();
+        }
+        walks[worker].Drain();
       });
       return;
     }
     ParallelFor((n + kFacesPerGroup - 1) / kFacesPerGroup, threads, [&](std::size_t g, int worker) {
       const std::size_t end = std::min(n, (g + 1) * kFacesPerGroup);
-      for (std::size_t i = g * kFacesPerGroup; i < end; ++i)
-        TraceFace(visible_[i], whole, workers_[worker], image, policy);
+      for (std::size_t i = g * kFacesPerGroup; i < end; ++i) {
+        TraceFace(visible_[i], whole, workers_[worker], walks[worker]);
+        walks[worker].Run();
+      }
+      walks[worker].Drain();
       if (progress) progress->Add(end - g * kFacesPerGroup);
     });
   }
@@ -248,14 +320,14 @@ class EvfRayFastRenderer final : public Renderer {
     return v;
   }
 
-  // VF for one visible face: rasterize it within `rect` and walk the ray of every covered pixel.
-  template <typename Policy>
-  void TraceFace(uint32_t face, const TileRect& rect, Counters& n, Image& image, const Policy& policy) {
+  // VF for one visible face: rasterize it within `rect` and hand the entry of every covered
+  // pixel's ray to `walk`.
+  template <typename Walk>
+  void TraceFace(uint32_t face, const TileRect& rect, Counters& n, Walk& walk) {
     const BoundaryFace& f = model_.boundary[face];
     // The face is front-facing, i.e. negatively oriented in its stored order; (v0, v2, v1) is
     // positive: the pixel lies left of each of its edges.
     const uint32_t a = f.v[0], b = f.v[2], c = f.v[1];
-    const long limit = frame_->max_steps_per_ray;
     auto trace = [&](int ix, int iy) {
       const Real px = Real(ix), py = Real(iy);
       // The pixel's barycentric weights in the entry face: each vertex's is the edge function of
@@ -273,10 +345,9 @@ class EvfRayFastRenderer final : public Renderer {
       } else {  // a pixel exactly on a vertex of a sliver face
         z = A.z, t = A.t, wa = 1;
       }
-      RayAccumulator acc;
-      const evf::RunResult r = Walk(f.tet, a, b, c, wa, wb, wc, px, py, z, t, limit, policy, acc, n);
       ++n.entries;
-      out_.Add(image, static_cast<std::size_t>(iy) * width_ + ix, r, acc, n.run);
+      walk.Push(RayStart<Real>{f.tet, a, b, c, wa, wb, wc, px, py, z, t,
+                               static_cast<uint32_t>(static_cast<std::size_t>(iy) * width_ + ix)});
     };
     RasterizeTriangleInRect(verts_[a], a, verts_[b], b, verts_[c], c, rect.x0, rect.y0, rect.x1, rect.y1, trace);
   }
@@ -428,6 +499,7 @@ class EvfRayFastRenderer final : public Renderer {
     for (const Counters& c : workers_) {
       t.crossings += c.crossings, t.entries += c.entries, t.ties += c.ties, t.zero_length += c.zero_length;
       t.step_bound += c.step_bound, t.no_weight += c.no_weight, t.run.reentries += c.run.reentries;
+      t.lane_rounds += c.lane_rounds;
     }
     st.face_crossings += t.crossings;
     st.boundary_entries += t.entries;
@@ -436,6 +508,7 @@ class EvfRayFastRenderer final : public Renderer {
     FrameStats::AddIfAny(st.counters, "view_parallel_edges", t.zero_length);
     FrameStats::AddIfAny(st.degenerate, "step_bound", t.step_bound);
     FrameStats::AddIfAny(st.counters, "zero_weight_exits", t.no_weight);
+    FrameStats::AddIfAny(st.counters, "lane_rounds", t.lane_rounds);
     st.counters["visible_faces"] += visible_.size();
     FrameStats::AddIfAny(st.counters, "zero_volume_reoriented", model_.zero_volume_reoriented);
   }

@@ -55,12 +55,15 @@ struct RendererOptions {
   long subset_max_crossings = 200;
   // ZSweep only: horizontal bands the image is swept in; 0: one for one thread, else 4 per thread.
   int zsweep_bands = 0;
+  // evfray-fast only: walk 8 rays at once on AVX2 lanes where the build has AVX2 (scene key simd:
+  // auto); false walks one ray at a time (simd: off), to measure one against the other.
+  bool simd = true;
   // VF family only: this process's share of a frame divided between processes (frame_part.h); null
   // renders the whole frame. Not a scene key: the distributed frame sets it.
   FramePart* part = nullptr;
   static RendererOptions FromScene(const Scene& s) {
     return {s.precision,  s.degenerate, s.degenerate_epsilon, s.threads,           s.work_split,
-            s.tile_size,  s.face_subset, s.subset_max_crossings, s.zsweep_bands};
+            s.tile_size,  s.face_subset, s.subset_max_crossings, s.zsweep_bands, s.simd};
   }
 };
 

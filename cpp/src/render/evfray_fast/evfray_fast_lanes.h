@@ -1,0 +1,380 @@
+// `evfray-fast`'s walk on AVX2 lanes: 8 rays in flight per worker, each lane walking its own ray
+// with the scalar walk's arithmetic (evfray_fast.cpp, Walk), so that images, tet steps and every
+// counter are the scalar walk's bit for bit.
+//
+// Why lanes: the scalar walk's exit decision is two data-dependent branches a step that no
+// predictor learns on an unstructured mesh, and every branch-free scalar form made the step wait
+// for its whole dependency chain (docs/performance.md, section 7). Eight independent rays in one
+// vector give the processor eight chains at once, and the decision becomes compares and blends.
+//
+// How:
+//   - a step gathers the tet's vertex XOR and the fourth vertex's screen record for all lanes,
+//     computes all three edge functions, applies the exact-zero rules (tie break, point edge) by
+//     blends, decides the exit face by masks and gathers the next tet;
+//   - lanes walk in rounds of kSegmentBatch steps. A round is each of its rays' next batch of the
+//     scalar walk: a ray starts only at a round's start, so its batches end where the scalar
+//     walk's do, and the batch's segments are coloured and composited by the policy's Colors as
+//     there (same partial batches, same early termination, same counters of the steps walked past
+//     an opaque point). A lane whose ray ends mid-round idles to the round's end, and is refilled
+//     at the next from the rays still waiting (Push);
+//   - the rays still waiting are entries computed by the rasterizer (RayStart), queued per worker.
+//     Run() walks while there are enough to fill every free lane; Drain() finishes everything.
+#pragma once
+
+#if defined(__AVX2__) && defined(__FMA__)
+#define TETCAST_EVFFAST_LANES 1
+#include <immintrin.h>
+#endif
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "render/evfray_fast/evfray_fast_model.h"
+#include "render/evfray_fast/evfray_fast_segment.h"
+#include "render/frame/ray_accumulator.h"
+#include "render/frame/screen_vertex.h"
+#include "render/vf/evfray_kernel.h"
+
+namespace tetcast::evffast {
+
+// A ray's entry into the mesh as the rasterizer computes it: the tet, the entry face (a, b, c),
+// positive around the pixel, with the pixel's weights in it, its depth and scalar.
+template <typename Real>
+struct RayStart {
+  uint32_t tet, a, b, c;
+  Real wa, wb, wc, px, py, z, t;
+  uint32_t pixel;
+};
+
+// Whether a mesh fits the lanes' 32-bit gather offsets: tet records are addressed as 5 words,
+// screen vertices as 4 floats.
+inline bool FitsLanes(std::size_t vertices, std::size_t tets) {
+  return vertices < (std::size_t(1) << 29) && tets < (std::size_t(1) << 28);
+}
+
+#ifdef TETCAST_EVFFAST_LANES
+
+inline constexpr int kLanes = 8;
+
+// Policy: a segment policy (evfray_fast_segment.h). Counters: the worker's counters (ties,
+// zero_length, no_weight, step_bound, crossings, lane_rounds). Finish: finish(pixel, RunResult, RayAccumulator)
+// takes each ended ray.
+template <typename Policy, typename Counters, typename Finish>
+class LaneWalk {
+ public:
+  LaneWalk(const CompactTet* tets, const ScreenVertex<float>* verts, double length_scale, double term, long limit,
+           const Policy& policy, Counters& n, Finish finish)
+      : tets_(reinterpret_cast<const int*>(tets)),
+        verts_(reinterpret_cast<const float*>(verts)),
+        length_scale_(length_scale),
+        term_(term),
+        limit_(limit < std::numeric_limits<int32_t>::max() ? int32_t(limit) : std::numeric_limits<int32_t>::max()),
+        policy_(policy),
+        n_(n),
+        finish_(finish) {
+    static_assert(sizeof(CompactTet) == 5 * sizeof(int) && sizeof(ScreenVertex<float>) == 4 * sizeof(float));
+  }
+
+  // Queues a ray; a full queue is walked at once, so that it holds at most kQueue + kLanes rays
+  // whatever the size of a face.
+  void Push(const RayStart<float>& s) {
+    waiting_.push_back(s);
+    if (waiting_.size() - next_ >= kQueue) Run();
+  }
+
+  // Walks rounds while the waiting rays fill every free lane (so that lanes are not left idle
+  // while the rasterizer could still give them rays).
+  void Run() {
+    while (waiting_.size() - next_ >= std::size_t(kLanes - Busy())) Round();
+    waiting_.erase(waiting_.begin(), waiting_.begin() + long(next_));
+    next_ = 0;
+  }
+  // Walks until every ray pushed has ended.
+  void Drain() {
+    while (next_ < waiting_.size() || Busy()) Round();
+    waiting_.clear();
+    next_ = 0;
+  }
+
+ private:
+  static constexpr std::size_t kQueue = 256;
+
+  int Busy() const {
+    int k = 0;
+    for (int i = 0; i < kLanes; ++i) k += busy_[i];
+    return k;
+  }
+
+  // A lane's ray from its entry: what the scalar walk sets up before its first step.
+  void Start(int i, const RayStart<float>& s) {
+    const float* va = verts_ + 4 * std::size_t(s.a);
+    const float* vb = verts_ + 4 * std::size_t(s.b);
+    const float* vc = verts_ + 4 * std::size_t(s.c);
+    cur_[i] = int(s.tet), a_[i] = int(s.a), b_[i] = int(s.b), c_[i] = int(s.c);
+    ax_[i] = va[0] - s.px, ay_[i] = va[1] - s.py, az_[i] = va[2], at_[i] = va[3];
+    bx_[i] = vb[0] - s.px, by_[i] = vb[1] - s.py, bz_[i] = vb[2], bt_[i] = vb[3];
+    cx_[i] = vc[0] - s.px, cy_[i] = vc[1] - s.py, cz_[i] = vc[2], ct_[i] = vc[3];
+    wa_[i] = s.wa, wb_[i] = s.wb, wc_[i] = s.wc;
+    px_[i] = s.px, py_[i] = s.py, zin_[i] = s.z, tin_[i] = s.t;
+    steps_[i] = 0;
+    busy_[i] = 1;
+    ray_[i].pixel = s.pixel;
+    ray_[i].r = {};
+    ray_[i].r.z0 = ray_[i].r.z1 = s.z;
+    ray_[i].acc = {};
+    ray_[i].s_in = policy_.At(double(s.t));
+  }
+
+  // The scalar Edge's exact-zero rules for the lanes where e == 0: a point edge (the ends at the
+  // same screen position) stays 0, else the perturbation's sign: of -dy, else of dx. `counted`:
+  // the lanes whose edge the scalar walk evaluates, whose ties and point edges are counted.
+  static __m256 ZeroRule(__m256 e, __m256 ux, __m256 uy, __m256 mx, __m256 my, __m256& is_zero, __m256& is_point) {
+    const __m256 zero = _mm256_setzero_ps();
+    is_zero = _mm256_cmp_ps(e, zero, _CMP_EQ_OQ);
+    const __m256 dx = _mm256_sub_ps(mx, ux), dy = _mm256_sub_ps(my, uy);
+    is_point = _mm256_and_ps(is_zero, _mm256_and_ps(_mm256_cmp_ps(dx, zero, _CMP_EQ_OQ), _mm256_cmp_ps(dy, zero, _CMP_EQ_OQ)));
+    const __m256 tiny = _mm256_set1_ps(std::numeric_limits<float>::min());
+    const __m256 minus_tiny = _mm256_set1_ps(-std::numeric_limits<float>::min());
+    const __m256 by_dy = _mm256_blendv_ps(tiny, minus_tiny, _mm256_cmp_ps(dy, zero, _CMP_GT_OQ));
+    const __m256 by_dx = _mm256_blendv_ps(minus_tiny, tiny, _mm256_cmp_ps(dx, zero, _CMP_GT_OQ));
+    const __m256 tie = _mm256_blendv_ps(by_dx, by_dy, _mm256_cmp_ps(dy, zero, _CMP_NEQ_UQ));
+    return _mm256_blendv_ps(e, _mm256_andnot_ps(is_point, tie), is_zero);
+  }
+
+  // One round: up to kSegmentBatch steps of every busy lane, then each lane's batch coloured.
+  void Round() {
+    for (int i = 0; i < kLanes && next_ < waiting_.size(); ++i)
+      if (!busy_[i]) Start(i, waiting_[next_++]);
+    ++n_.lane_rounds;
+
+    const __m256i ones = _mm256_set1_epi32(-1);
+    const __m256 zero = _mm256_setzero_ps();
+    const __m256 sign = _mm256_set1_ps(-0.0f);
+    const __m256i five = _mm256_set1_epi32(5);
+    const __m256i boundary = _mm256_set1_epi32(int(kBoundary));
+    const __m256i limit = _mm256_set1_epi32(limit_);
+    auto load = [](const float* p) { return _mm256_load_ps(p); };
+    auto loadi = [](const int* p) { return _mm256_load_si256(reinterpret_cast<const __m256i*>(p)); };
+    __m256i cur = loadi(cur_), a = loadi(a_), b = loadi(b_), c = loadi(c_);
+    __m256 ax = load(ax_), ay = load(ay_), az = load(az_), at = load(at_);
+    __m256 bx = load(bx_), by = load(by_), bz = load(bz_), bt = load(bt_);
+    __m256 cx = load(cx_), cy = load(cy_), cz = load(cz_), ct = load(ct_);
+    __m256 wa = load(wa_), wb = load(wb_), wc = load(wc_);
+    const __m256 px = load(px_), py = load(py_);
+    __m256 zin = load(zin_), tin = load(tin_);
+    const __m256i steps0 = loadi(steps_);
+    __m256i steps = steps0;
+    __m256i live = _mm256_cmpeq_epi32(loadi(busy_), _mm256_set1_epi32(1));
+    __m256i ended = _mm256_setzero_si256(), bound = _mm256_setzero_si256();
+    __m256i ties = _mm256_setzero_si256(), points = _mm256_setzero_si256(), no_weight = _mm256_setzero_si256();
+
+    int rounds = 0;
+    for (; rounds < kSegmentBatch; ++rounds) {
+      const __m256i at_bound = _mm256_and_si256(live, _mm256_cmpgt_epi32(steps, _mm256_sub_epi32(limit, _mm256_set1_epi32(1))));
+      bound = _mm256_or_si256(bound, at_bound);
+      live = _mm256_andnot_si256(at_bound, live);
+      if (_mm256_testz_si256(live, live)) break;
+      const __m256 livef = _mm256_castsi256_ps(live);
+
+      const __m256i rec = _mm256_mullo_epi32(cur, five);
+      const __m256i xr = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), tets_, rec, live, 4);
+      const __m256i d = _mm256_xor_si256(_mm256_xor_si256(xr, a), _mm256_xor_si256(b, c));
+      const __m256i vi = _mm256_slli_epi32(d, 2);
+      const __m256 pxv = _mm256_sub_ps(_mm256_mask_i32gather_ps(zero, verts_, vi, livef, 4), px);
+      const __m256 pyv = _mm256_sub_ps(_mm256_mask_i32gather_ps(zero, verts_ + 1, vi, livef, 4), py);
+      const __m256 pz = _mm256_mask_i32gather_ps(zero, verts_ + 2, vi, livef, 4);
+      const __m256 pt = _mm256_mask_i32gather_ps(zero, verts_ + 3, vi, livef, 4);
+
+      // Edge(P, K) = P.x K.y - P.y K.x, two products and a difference, not fused.
+      __m256 sa = _mm256_sub_ps(_mm256_mul_ps(pxv, ay), _mm256_mul_ps(pyv, ax));
+      __m256 sb = _mm256_sub_ps(_mm256_mul_ps(pxv, by), _mm256_mul_ps(pyv, bx));
+      __m256 sc = _mm256_sub_ps(_mm256_mul_ps(pxv, cy), _mm256_mul_ps(pyv, cx));
+      const __m256 any_zero = _mm256_or_ps(_mm256_cmp_ps(sa, zero, _CMP_EQ_OQ),
+                                           _mm256_or_ps(_mm256_cmp_ps(sb, zero, _CMP_EQ_OQ), _mm256_cmp_ps(sc, zero, _CMP_EQ_OQ)));
+      const bool zeros = !_mm256_testz_ps(any_zero, livef);
+      __m256 za = zero, pa0 = zero, zb = zero, pb0 = zero, zc = zero, pc0 = zero;
+      if (zeros) {
+        sa = ZeroRule(sa, pxv, pyv, ax, ay, za, pa0);
+        sb = ZeroRule(sb, pxv, pyv, bx, by, zb, pb0);
+        sc = ZeroRule(sc, pxv, pyv, cx, cy, zc, pc0);
+      }
+
+      const __m256 pa = _mm256_cmp_ps(sa, zero, _CMP_GT_OQ), na = _mm256_cmp_ps(sa, zero, _CMP_LT_OQ);
+      const __m256 pb = _mm256_cmp_ps(sb, zero, _CMP_GT_OQ), nb = _mm256_cmp_ps(sb, zero, _CMP_LT_OQ);
+      const __m256 pc = _mm256_cmp_ps(sc, zero, _CMP_GT_OQ), nc = _mm256_cmp_ps(sc, zero, _CMP_LT_OQ);
+      const __m256 b_nonzero = _mm256_cmp_ps(sb, zero, _CMP_NEQ_UQ), c_nonzero = _mm256_cmp_ps(sc, zero, _CMP_NEQ_UQ);
+      // The scalar decision tree's leaves (evfray_fast.cpp, Walk), as masks.
+      const __m256 pa_pb = _mm256_and_ps(pa, pb), na_nc = _mm256_and_ps(na, nc);
+      const __m256 c_weighted = _mm256_and_ps(pa, nb);  // leaves by (a, b, d)
+      const __m256 b_weighted = _mm256_and_ps(na, pc);  // leaves by (a, d, c)
+      const __m256 a_weighted =                          // leaves by (d, b, c)
+          _mm256_or_ps(_mm256_and_ps(pa_pb, c_nonzero), _mm256_and_ps(na_nc, b_nonzero));
+      const __m256 sb_undecided = _mm256_andnot_ps(_mm256_or_ps(pb, nb), pa);  // d straight behind b
+      const __m256 sc_undecided = _mm256_andnot_ps(_mm256_or_ps(pc, nc), na);  // d straight behind c
+      const __m256 rep_c = _mm256_or_ps(_mm256_or_ps(c_weighted, sc_undecided), _mm256_andnot_ps(c_nonzero, pa_pb));
+      const __m256 rep_b = _mm256_or_ps(_mm256_or_ps(b_weighted, sb_undecided), _mm256_andnot_ps(b_nonzero, na_nc));
+      const __m256 rep_a = _mm256_andnot_ps(_mm256_or_ps(rep_b, rep_c), _mm256_castsi256_ps(ones));
+
+      if (zeros) {
+        // Counted where the scalar walk evaluates the edge: sa always, sb when sa > 0 or both
+        // sa and sc < 0, sc when sa < 0 or both sa and sb > 0.
+        const __m256 eval_b = _mm256_or_ps(pa, na_nc), eval_c = _mm256_or_ps(na, pa_pb);
+        auto count = [&](__m256 zmask, __m256 pmask, __m256 eval) {
+          const __m256 e = _mm256_and_ps(eval, livef);
+          ties = _mm256_sub_epi32(ties, _mm256_castps_si256(_mm256_and_ps(e, _mm256_andnot_ps(pmask, zmask))));
+          points = _mm256_sub_epi32(points, _mm256_castps_si256(_mm256_and_ps(e, pmask)));
+        };
+        count(za, pa0, _mm256_castsi256_ps(ones));
+        count(zb, pb0, eval_b);
+        count(zc, pc0, eval_c);
+      }
+
+      // New weights: the scalar leaves' assignments.
+      const __m256 nwa = _mm256_blendv_ps(_mm256_blendv_ps(wa, sc, b_weighted), _mm256_xor_ps(sb, sign), c_weighted);
+      const __m256 nwb = _mm256_blendv_ps(_mm256_blendv_ps(wb, _mm256_max_ps(_mm256_xor_ps(sc, sign), zero), a_weighted), sa,
+                                          c_weighted);
+      const __m256 nwc = _mm256_blendv_ps(_mm256_blendv_ps(wc, _mm256_max_ps(sb, zero), a_weighted), _mm256_xor_ps(sa, sign),
+                                          b_weighted);
+      wa = nwa, wb = nwb, wc = nwc;
+      const __m256i ra = _mm256_castps_si256(rep_a), rb = _mm256_castps_si256(rep_b), rc = _mm256_castps_si256(rep_c);
+      const __m256i drop = _mm256_blendv_epi8(_mm256_blendv_epi8(c, b, rb), a, ra);
+      a = _mm256_blendv_epi8(a, d, ra), b = _mm256_blendv_epi8(b, d, rb), c = _mm256_blendv_epi8(c, d, rc);
+      ax = _mm256_blendv_ps(ax, pxv, rep_a), ay = _mm256_blendv_ps(ay, pyv, rep_a);
+      az = _mm256_blendv_ps(az, pz, rep_a), at = _mm256_blendv_ps(at, pt, rep_a);
+      bx = _mm256_blendv_ps(bx, pxv, rep_b), by = _mm256_blendv_ps(by, pyv, rep_b);
+      bz = _mm256_blendv_ps(bz, pz, rep_b), bt = _mm256_blendv_ps(bt, pt, rep_b);
+      cx = _mm256_blendv_ps(cx, pxv, rep_c), cy = _mm256_blendv_ps(cy, pyv, rep_c);
+      cz = _mm256_blendv_ps(cz, pz, rep_c), ct = _mm256_blendv_ps(ct, pt, rep_c);
+
+      // The exit face's slot among the tet's neighbours: the dropped id's rank (ids < 2^31, so a
+      // signed compare is the unsigned one).
+      const __m256i rank = _mm256_sub_epi32(
+          _mm256_setzero_si256(),
+          _mm256_add_epi32(_mm256_add_epi32(_mm256_cmpgt_epi32(drop, a), _mm256_cmpgt_epi32(drop, b)),
+                           _mm256_cmpgt_epi32(drop, c)));
+      const __m256i next =
+          _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), tets_ + 1, _mm256_add_epi32(rec, rank), live, 4);
+
+      const __m256 sum = _mm256_add_ps(_mm256_add_ps(wa, wb), wc);
+      const __m256 weighted = _mm256_cmp_ps(sum, zero, _CMP_GT_OQ);
+      const __m256 inv = _mm256_div_ps(_mm256_set1_ps(1.0f), sum);
+      const __m256 zw = _mm256_mul_ps(_mm256_fmadd_ps(wa, az, _mm256_fmadd_ps(wb, bz, _mm256_mul_ps(wc, cz))), inv);
+      const __m256 tw = _mm256_mul_ps(_mm256_fmadd_ps(wa, at, _mm256_fmadd_ps(wb, bt, _mm256_mul_ps(wc, ct))), inv);
+      const __m256 zout = _mm256_blendv_ps(zin, zw, weighted), tout = _mm256_blendv_ps(tin, tw, weighted);
+      no_weight = _mm256_sub_epi32(no_weight, _mm256_castps_si256(_mm256_andnot_ps(weighted, livef)));
+      steps = _mm256_sub_epi32(steps, live);
+
+      // Rounding at a sliver can put the exit a hair before the entry: no segment.
+      const __m256 seg = _mm256_and_ps(livef, _mm256_cmp_ps(zout, zin, _CMP_GT_OQ));
+      _mm256_store_ps(seg_t_[rounds], tout);
+      _mm256_store_ps(seg_z_[rounds], zout);
+      _mm256_store_ps(seg_dz_[rounds], _mm256_sub_ps(zout, zin));
+      seg_bits_[rounds] = _mm256_movemask_ps(seg);
+      zin = _mm256_blendv_ps(zin, zout, seg), tin = _mm256_blendv_ps(tin, tout, seg);
+
+      const __m256i leaves = _mm256_and_si256(live, _mm256_cmpeq_epi32(next, boundary));
+      ended = _mm256_or_si256(ended, leaves);
+      live = _mm256_andnot_si256(leaves, live);
+      cur = _mm256_blendv_epi8(cur, next, live);
+    }
+
+    auto store = [](float* p, __m256 v) { _mm256_store_ps(p, v); };
+    auto storei = [](int* p, __m256i v) { _mm256_store_si256(reinterpret_cast<__m256i*>(p), v); };
+    storei(cur_, cur), storei(a_, a), storei(b_, b), storei(c_, c);
+    store(ax_, ax), store(ay_, ay), store(az_, az), store(at_, at);
+    store(bx_, bx), store(by_, by), store(bz_, bz), store(bt_, bt);
+    store(cx_, cx), store(cy_, cy), store(cz_, cz), store(ct_, ct);
+    store(wa_, wa), store(wb_, wb), store(wc_, wc), store(zin_, zin), store(tin_, tin);
+    storei(steps_, steps);
+    alignas(32) int lane_steps0[kLanes], lane_end[kLanes], lane_bound[kLanes], lane_counts[3][kLanes];
+    storei(lane_steps0, steps0), storei(lane_end, ended), storei(lane_bound, bound);
+    storei(lane_counts[0], ties), storei(lane_counts[1], points), storei(lane_counts[2], no_weight);
+    for (int i = 0; i < kLanes; ++i) {
+      n_.ties += uint64_t(lane_counts[0][i]);
+      n_.zero_length += uint64_t(lane_counts[1][i]);
+      n_.no_weight += uint64_t(lane_counts[2][i]);
+    }
+
+    // Each busy lane's batch: coloured and composited in order, as the scalar walk does after its
+    // batch of steps.
+    for (int i = 0; i < kLanes; ++i) {
+      if (!busy_[i]) continue;
+      Ray& ray = ray_[i];
+      const int walked = steps_[i] - lane_steps0[i];
+      float seg_t[kSegmentBatch], seg_z[kSegmentBatch];
+      double seg_len[kSegmentBatch];
+      int seg_step[kSegmentBatch];
+      int segs = 0;
+      for (int j = 0; j < walked; ++j) {
+        if (!(seg_bits_[j] >> i & 1)) continue;
+        seg_t[segs] = seg_t_[j][i];
+        seg_z[segs] = seg_z_[j][i];
+        seg_len[segs] = double(seg_dz_[j][i]) * length_scale_;
+        seg_step[segs] = lane_steps0[i] + j + 1;
+        ++segs;
+      }
+      ColorBatch color;
+      policy_.Colors(ray.s_in, seg_t, seg_len, segs, color.c);
+      bool done = lane_end[i] || lane_bound[i];
+      bool at_bound = lane_bound[i] != 0;
+      long steps = steps_[i];
+      for (int k = 0; k < segs; ++k) {
+        Composite(ray.acc, color.c[k]);
+        ray.r.z1 = seg_z[k];
+        if (ray.acc.Done(term_)) {
+          ray.r.terminated = true;
+          steps = seg_step[k];
+          done = true;
+          at_bound = false;
+          break;
+        }
+      }
+      if (!done) continue;
+      if (at_bound) {
+        ++n_.step_bound;
+        ray.r.lost = true;
+      }
+      ray.r.crossings = static_cast<uint32_t>(steps);
+      n_.crossings += static_cast<uint64_t>(steps);
+      busy_[i] = 0;
+      finish_(ray.pixel, ray.r, ray.acc);
+    }
+  }
+
+  struct Ray {
+    uint32_t pixel = 0;
+    evf::RunResult r;
+    RayAccumulator acc;
+    typename Policy::Sample s_in{};
+  };
+
+  const int* tets_;
+  const float* verts_;
+  double length_scale_, term_;
+  int32_t limit_;
+  const Policy& policy_;
+  Counters& n_;
+  Finish finish_;
+  std::vector<RayStart<float>> waiting_;
+  std::size_t next_ = 0;  // waiting_[next_] is the next ray to start
+
+  // The lanes' walk state between rounds.
+  alignas(32) int cur_[kLanes] = {}, a_[kLanes] = {}, b_[kLanes] = {}, c_[kLanes] = {}, steps_[kLanes] = {},
+                  busy_[kLanes] = {};
+  alignas(32) float ax_[kLanes] = {}, ay_[kLanes] = {}, az_[kLanes] = {}, at_[kLanes] = {};
+  alignas(32) float bx_[kLanes] = {}, by_[kLanes] = {}, bz_[kLanes] = {}, bt_[kLanes] = {};
+  alignas(32) float cx_[kLanes] = {}, cy_[kLanes] = {}, cz_[kLanes] = {}, ct_[kLanes] = {};
+  alignas(32) float wa_[kLanes] = {}, wb_[kLanes] = {}, wc_[kLanes] = {};
+  alignas(32) float px_[kLanes] = {}, py_[kLanes] = {}, zin_[kLanes] = {}, tin_[kLanes] = {};
+  Ray ray_[kLanes];
+  // A round's segments, step by step: exit scalar, depth, depth gained, and which lanes made one.
+  alignas(32) float seg_t_[kSegmentBatch][kLanes];
+  alignas(32) float seg_z_[kSegmentBatch][kLanes];
+  alignas(32) float seg_dz_[kSegmentBatch][kLanes];
+  int seg_bits_[kSegmentBatch];
+};
+
+#endif  // TETCAST_EVFFAST_LANES
+
+}  // namespace tetcast::evffast
