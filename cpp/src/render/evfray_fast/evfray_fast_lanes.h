@@ -55,7 +55,9 @@ inline bool FitsLanes(std::size_t vertices, std::size_t tets) {
 
 #ifdef TETCAST_EVFFAST_LANES
 
-inline constexpr int kLanes = 8;
+inline constexpr int kLanes = 8;   // floats in an AVX2 vector
+inline constexpr int kGroups = 2;  // vectors walked in turn
+inline constexpr int kRays = kLanes * kGroups;
 
 // Policy: a segment policy (evfray_fast_segment.h). Counters: the worker's counters (ties,
 // zero_length, no_weight, step_bound, crossings, lane_rounds). Finish: finish(pixel, RunResult, RayAccumulator)
@@ -76,7 +78,7 @@ class LaneWalk {
     static_assert(sizeof(CompactTet) == 5 * sizeof(int) && sizeof(ScreenVertex<float>) == 4 * sizeof(float));
   }
 
-  // Queues a ray; a full queue is walked at once, so that it holds at most kQueue + kLanes rays
+  // Queues a ray; a full queue is walked at once, so that it holds at most kQueue + kRays rays
   // whatever the size of a face.
   void Push(const RayStart<float>& s) {
     waiting_.push_back(s);
@@ -86,7 +88,7 @@ class LaneWalk {
   // Walks rounds while the waiting rays fill every free lane (so that lanes are not left idle
   // while the rasterizer could still give them rays).
   void Run() {
-    while (waiting_.size() - next_ >= std::size_t(kLanes - Busy())) Round();
+    while (waiting_.size() - next_ >= std::size_t(kRays - Busy())) Round();
     waiting_.erase(waiting_.begin(), waiting_.begin() + long(next_));
     next_ = 0;
   }
@@ -102,7 +104,7 @@ class LaneWalk {
 
   int Busy() const {
     int k = 0;
-    for (int i = 0; i < kLanes; ++i) k += busy_[i];
+    for (int i = 0; i < kRays; ++i) k += busy_[i];
     return k;
   }
 
@@ -142,163 +144,190 @@ class LaneWalk {
     return _mm256_blendv_ps(e, _mm256_andnot_ps(is_point, tie), is_zero);
   }
 
-  // One round: up to kSegmentBatch steps of every busy lane, then each lane's batch coloured.
-  void Round() {
-    for (int i = 0; i < kLanes && next_ < waiting_.size(); ++i)
-      if (!busy_[i]) Start(i, waiting_[next_++]);
-    ++n_.lane_rounds;
+  // A group's walk state in registers during a round.
+  struct Group {
+    __m256i cur, a, b, c;
+    __m256 ax, ay, az, at, bx, by, bz, bt, cx, cy, cz, ct;
+    __m256 wa, wb, wc, px, py, zin, tin;
+    __m256i steps0, steps, live, ended, bound, ties, points, no_weight;
+  };
 
+  Group Load(int g) const {
+    const int o = g * kLanes;
+    auto load = [&](const float* p) { return _mm256_load_ps(p + o); };
+    auto loadi = [&](const int* p) { return _mm256_load_si256(reinterpret_cast<const __m256i*>(p + o)); };
+    Group s;
+    s.cur = loadi(cur_), s.a = loadi(a_), s.b = loadi(b_), s.c = loadi(c_);
+    s.ax = load(ax_), s.ay = load(ay_), s.az = load(az_), s.at = load(at_);
+    s.bx = load(bx_), s.by = load(by_), s.bz = load(bz_), s.bt = load(bt_);
+    s.cx = load(cx_), s.cy = load(cy_), s.cz = load(cz_), s.ct = load(ct_);
+    s.wa = load(wa_), s.wb = load(wb_), s.wc = load(wc_);
+    s.px = load(px_), s.py = load(py_), s.zin = load(zin_), s.tin = load(tin_);
+    s.steps0 = s.steps = loadi(steps_);
+    s.live = _mm256_cmpeq_epi32(loadi(busy_), _mm256_set1_epi32(1));
+    s.ended = s.bound = s.ties = s.points = s.no_weight = _mm256_setzero_si256();
+    return s;
+  }
+
+  void Store(int g, const Group& s) {
+    const int o = g * kLanes;
+    auto store = [&](float* p, __m256 v) { _mm256_store_ps(p + o, v); };
+    auto storei = [&](int* p, __m256i v) { _mm256_store_si256(reinterpret_cast<__m256i*>(p + o), v); };
+    storei(cur_, s.cur), storei(a_, s.a), storei(b_, s.b), storei(c_, s.c);
+    store(ax_, s.ax), store(ay_, s.ay), store(az_, s.az), store(at_, s.at);
+    store(bx_, s.bx), store(by_, s.by), store(bz_, s.bz), store(bt_, s.bt);
+    store(cx_, s.cx), store(cy_, s.cy), store(cz_, s.cz), store(ct_, s.ct);
+    store(wa_, s.wa), store(wb_, s.wb), store(wc_, s.wc), store(zin_, s.zin), store(tin_, s.tin);
+    storei(steps_, s.steps);
+    storei(steps0_, s.steps0), storei(ended_, s.ended), storei(bound_, s.bound);
+    alignas(32) int counts[3][kLanes];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(counts[0]), s.ties);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(counts[1]), s.points);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(counts[2]), s.no_weight);
+    for (int i = 0; i < kLanes; ++i) {
+      n_.ties += uint64_t(counts[0][i]);
+      n_.zero_length += uint64_t(counts[1][i]);
+      n_.no_weight += uint64_t(counts[2][i]);
+    }
+  }
+
+  // Step j of a round for one group; false when none of its lanes walks any more this round.
+  [[gnu::always_inline]] bool Step(Group& s, int g, int j) {
     const __m256i ones = _mm256_set1_epi32(-1);
     const __m256 zero = _mm256_setzero_ps();
     const __m256 sign = _mm256_set1_ps(-0.0f);
-    const __m256i five = _mm256_set1_epi32(5);
-    const __m256i boundary = _mm256_set1_epi32(int(kBoundary));
-    const __m256i limit = _mm256_set1_epi32(limit_);
-    auto load = [](const float* p) { return _mm256_load_ps(p); };
-    auto loadi = [](const int* p) { return _mm256_load_si256(reinterpret_cast<const __m256i*>(p)); };
-    __m256i cur = loadi(cur_), a = loadi(a_), b = loadi(b_), c = loadi(c_);
-    __m256 ax = load(ax_), ay = load(ay_), az = load(az_), at = load(at_);
-    __m256 bx = load(bx_), by = load(by_), bz = load(bz_), bt = load(bt_);
-    __m256 cx = load(cx_), cy = load(cy_), cz = load(cz_), ct = load(ct_);
-    __m256 wa = load(wa_), wb = load(wb_), wc = load(wc_);
-    const __m256 px = load(px_), py = load(py_);
-    __m256 zin = load(zin_), tin = load(tin_);
-    const __m256i steps0 = loadi(steps_);
-    __m256i steps = steps0;
-    __m256i live = _mm256_cmpeq_epi32(loadi(busy_), _mm256_set1_epi32(1));
-    __m256i ended = _mm256_setzero_si256(), bound = _mm256_setzero_si256();
-    __m256i ties = _mm256_setzero_si256(), points = _mm256_setzero_si256(), no_weight = _mm256_setzero_si256();
+    const __m256i at_bound = _mm256_and_si256(s.live, _mm256_cmpgt_epi32(s.steps, _mm256_set1_epi32(limit_ - 1)));
+    s.bound = _mm256_or_si256(s.bound, at_bound);
+    s.live = _mm256_andnot_si256(at_bound, s.live);
+    if (_mm256_testz_si256(s.live, s.live)) return false;
+    const __m256i live = s.live;
+    const __m256 livef = _mm256_castsi256_ps(live);
 
-    int rounds = 0;
-    for (; rounds < kSegmentBatch; ++rounds) {
-      const __m256i at_bound = _mm256_and_si256(live, _mm256_cmpgt_epi32(steps, _mm256_sub_epi32(limit, _mm256_set1_epi32(1))));
-      bound = _mm256_or_si256(bound, at_bound);
-      live = _mm256_andnot_si256(at_bound, live);
-      if (_mm256_testz_si256(live, live)) break;
-      const __m256 livef = _mm256_castsi256_ps(live);
+    const __m256i rec = _mm256_mullo_epi32(s.cur, _mm256_set1_epi32(5));
+    const __m256i xr = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), tets_, rec, live, 4);
+    const __m256i d = _mm256_xor_si256(_mm256_xor_si256(xr, s.a), _mm256_xor_si256(s.b, s.c));
+    const __m256i vi = _mm256_slli_epi32(d, 2);
+    const __m256 pxv = _mm256_sub_ps(_mm256_mask_i32gather_ps(zero, verts_, vi, livef, 4), s.px);
+    const __m256 pyv = _mm256_sub_ps(_mm256_mask_i32gather_ps(zero, verts_ + 1, vi, livef, 4), s.py);
+    const __m256 pz = _mm256_mask_i32gather_ps(zero, verts_ + 2, vi, livef, 4);
+    const __m256 pt = _mm256_mask_i32gather_ps(zero, verts_ + 3, vi, livef, 4);
 
-      const __m256i rec = _mm256_mullo_epi32(cur, five);
-      const __m256i xr = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), tets_, rec, live, 4);
-      const __m256i d = _mm256_xor_si256(_mm256_xor_si256(xr, a), _mm256_xor_si256(b, c));
-      const __m256i vi = _mm256_slli_epi32(d, 2);
-      const __m256 pxv = _mm256_sub_ps(_mm256_mask_i32gather_ps(zero, verts_, vi, livef, 4), px);
-      const __m256 pyv = _mm256_sub_ps(_mm256_mask_i32gather_ps(zero, verts_ + 1, vi, livef, 4), py);
-      const __m256 pz = _mm256_mask_i32gather_ps(zero, verts_ + 2, vi, livef, 4);
-      const __m256 pt = _mm256_mask_i32gather_ps(zero, verts_ + 3, vi, livef, 4);
-
-      // Edge(P, K) = P.x K.y - P.y K.x, two products and a difference, not fused.
-      __m256 sa = _mm256_sub_ps(_mm256_mul_ps(pxv, ay), _mm256_mul_ps(pyv, ax));
-      __m256 sb = _mm256_sub_ps(_mm256_mul_ps(pxv, by), _mm256_mul_ps(pyv, bx));
-      __m256 sc = _mm256_sub_ps(_mm256_mul_ps(pxv, cy), _mm256_mul_ps(pyv, cx));
-      const __m256 any_zero = _mm256_or_ps(_mm256_cmp_ps(sa, zero, _CMP_EQ_OQ),
-                                           _mm256_or_ps(_mm256_cmp_ps(sb, zero, _CMP_EQ_OQ), _mm256_cmp_ps(sc, zero, _CMP_EQ_OQ)));
-      const bool zeros = !_mm256_testz_ps(any_zero, livef);
-      __m256 za = zero, pa0 = zero, zb = zero, pb0 = zero, zc = zero, pc0 = zero;
-      if (zeros) {
-        sa = ZeroRule(sa, pxv, pyv, ax, ay, za, pa0);
-        sb = ZeroRule(sb, pxv, pyv, bx, by, zb, pb0);
-        sc = ZeroRule(sc, pxv, pyv, cx, cy, zc, pc0);
-      }
-
-      const __m256 pa = _mm256_cmp_ps(sa, zero, _CMP_GT_OQ), na = _mm256_cmp_ps(sa, zero, _CMP_LT_OQ);
-      const __m256 pb = _mm256_cmp_ps(sb, zero, _CMP_GT_OQ), nb = _mm256_cmp_ps(sb, zero, _CMP_LT_OQ);
-      const __m256 pc = _mm256_cmp_ps(sc, zero, _CMP_GT_OQ), nc = _mm256_cmp_ps(sc, zero, _CMP_LT_OQ);
-      const __m256 b_nonzero = _mm256_cmp_ps(sb, zero, _CMP_NEQ_UQ), c_nonzero = _mm256_cmp_ps(sc, zero, _CMP_NEQ_UQ);
-      // The scalar decision tree's leaves (evfray_fast.cpp, Walk), as masks.
-      const __m256 pa_pb = _mm256_and_ps(pa, pb), na_nc = _mm256_and_ps(na, nc);
-      const __m256 c_weighted = _mm256_and_ps(pa, nb);  // leaves by (a, b, d)
-      const __m256 b_weighted = _mm256_and_ps(na, pc);  // leaves by (a, d, c)
-      const __m256 a_weighted =                          // leaves by (d, b, c)
-          _mm256_or_ps(_mm256_and_ps(pa_pb, c_nonzero), _mm256_and_ps(na_nc, b_nonzero));
-      const __m256 sb_undecided = _mm256_andnot_ps(_mm256_or_ps(pb, nb), pa);  // d straight behind b
-      const __m256 sc_undecided = _mm256_andnot_ps(_mm256_or_ps(pc, nc), na);  // d straight behind c
-      const __m256 rep_c = _mm256_or_ps(_mm256_or_ps(c_weighted, sc_undecided), _mm256_andnot_ps(c_nonzero, pa_pb));
-      const __m256 rep_b = _mm256_or_ps(_mm256_or_ps(b_weighted, sb_undecided), _mm256_andnot_ps(b_nonzero, na_nc));
-      const __m256 rep_a = _mm256_andnot_ps(_mm256_or_ps(rep_b, rep_c), _mm256_castsi256_ps(ones));
-
-      if (zeros) {
-        // Counted where the scalar walk evaluates the edge: sa always, sb when sa > 0 or both
-        // sa and sc < 0, sc when sa < 0 or both sa and sb > 0.
-        const __m256 eval_b = _mm256_or_ps(pa, na_nc), eval_c = _mm256_or_ps(na, pa_pb);
-        auto count = [&](__m256 zmask, __m256 pmask, __m256 eval) {
-          const __m256 e = _mm256_and_ps(eval, livef);
-          ties = _mm256_sub_epi32(ties, _mm256_castps_si256(_mm256_and_ps(e, _mm256_andnot_ps(pmask, zmask))));
-          points = _mm256_sub_epi32(points, _mm256_castps_si256(_mm256_and_ps(e, pmask)));
-        };
-        count(za, pa0, _mm256_castsi256_ps(ones));
-        count(zb, pb0, eval_b);
-        count(zc, pc0, eval_c);
-      }
-
-      // New weights: the scalar leaves' assignments.
-      const __m256 nwa = _mm256_blendv_ps(_mm256_blendv_ps(wa, sc, b_weighted), _mm256_xor_ps(sb, sign), c_weighted);
-      const __m256 nwb = _mm256_blendv_ps(_mm256_blendv_ps(wb, _mm256_max_ps(_mm256_xor_ps(sc, sign), zero), a_weighted), sa,
-                                          c_weighted);
-      const __m256 nwc = _mm256_blendv_ps(_mm256_blendv_ps(wc, _mm256_max_ps(sb, zero), a_weighted), _mm256_xor_ps(sa, sign),
-                                          b_weighted);
-      wa = nwa, wb = nwb, wc = nwc;
-      const __m256i ra = _mm256_castps_si256(rep_a), rb = _mm256_castps_si256(rep_b), rc = _mm256_castps_si256(rep_c);
-      const __m256i drop = _mm256_blendv_epi8(_mm256_blendv_epi8(c, b, rb), a, ra);
-      a = _mm256_blendv_epi8(a, d, ra), b = _mm256_blendv_epi8(b, d, rb), c = _mm256_blendv_epi8(c, d, rc);
-      ax = _mm256_blendv_ps(ax, pxv, rep_a), ay = _mm256_blendv_ps(ay, pyv, rep_a);
-      az = _mm256_blendv_ps(az, pz, rep_a), at = _mm256_blendv_ps(at, pt, rep_a);
-      bx = _mm256_blendv_ps(bx, pxv, rep_b), by = _mm256_blendv_ps(by, pyv, rep_b);
-      bz = _mm256_blendv_ps(bz, pz, rep_b), bt = _mm256_blendv_ps(bt, pt, rep_b);
-      cx = _mm256_blendv_ps(cx, pxv, rep_c), cy = _mm256_blendv_ps(cy, pyv, rep_c);
-      cz = _mm256_blendv_ps(cz, pz, rep_c), ct = _mm256_blendv_ps(ct, pt, rep_c);
-
-      // The exit face's slot among the tet's neighbours: the dropped id's rank (ids < 2^31, so a
-      // signed compare is the unsigned one).
-      const __m256i rank = _mm256_sub_epi32(
-          _mm256_setzero_si256(),
-          _mm256_add_epi32(_mm256_add_epi32(_mm256_cmpgt_epi32(drop, a), _mm256_cmpgt_epi32(drop, b)),
-                           _mm256_cmpgt_epi32(drop, c)));
-      const __m256i next =
-          _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), tets_ + 1, _mm256_add_epi32(rec, rank), live, 4);
-
-      const __m256 sum = _mm256_add_ps(_mm256_add_ps(wa, wb), wc);
-      const __m256 weighted = _mm256_cmp_ps(sum, zero, _CMP_GT_OQ);
-      const __m256 inv = _mm256_div_ps(_mm256_set1_ps(1.0f), sum);
-      const __m256 zw = _mm256_mul_ps(_mm256_fmadd_ps(wa, az, _mm256_fmadd_ps(wb, bz, _mm256_mul_ps(wc, cz))), inv);
-      const __m256 tw = _mm256_mul_ps(_mm256_fmadd_ps(wa, at, _mm256_fmadd_ps(wb, bt, _mm256_mul_ps(wc, ct))), inv);
-      const __m256 zout = _mm256_blendv_ps(zin, zw, weighted), tout = _mm256_blendv_ps(tin, tw, weighted);
-      no_weight = _mm256_sub_epi32(no_weight, _mm256_castps_si256(_mm256_andnot_ps(weighted, livef)));
-      steps = _mm256_sub_epi32(steps, live);
-
-      // Rounding at a sliver can put the exit a hair before the entry: no segment.
-      const __m256 seg = _mm256_and_ps(livef, _mm256_cmp_ps(zout, zin, _CMP_GT_OQ));
-      _mm256_store_ps(seg_t_[rounds], tout);
-      _mm256_store_ps(seg_z_[rounds], zout);
-      _mm256_store_ps(seg_dz_[rounds], _mm256_sub_ps(zout, zin));
-      seg_bits_[rounds] = _mm256_movemask_ps(seg);
-      zin = _mm256_blendv_ps(zin, zout, seg), tin = _mm256_blendv_ps(tin, tout, seg);
-
-      const __m256i leaves = _mm256_and_si256(live, _mm256_cmpeq_epi32(next, boundary));
-      ended = _mm256_or_si256(ended, leaves);
-      live = _mm256_andnot_si256(leaves, live);
-      cur = _mm256_blendv_epi8(cur, next, live);
+    // Edge(P, K) = P.x K.y - P.y K.x, two products and a difference, not fused.
+    __m256 sa = _mm256_sub_ps(_mm256_mul_ps(pxv, s.ay), _mm256_mul_ps(pyv, s.ax));
+    __m256 sb = _mm256_sub_ps(_mm256_mul_ps(pxv, s.by), _mm256_mul_ps(pyv, s.bx));
+    __m256 sc = _mm256_sub_ps(_mm256_mul_ps(pxv, s.cy), _mm256_mul_ps(pyv, s.cx));
+    const __m256 any_zero = _mm256_or_ps(_mm256_cmp_ps(sa, zero, _CMP_EQ_OQ),
+                                         _mm256_or_ps(_mm256_cmp_ps(sb, zero, _CMP_EQ_OQ), _mm256_cmp_ps(sc, zero, _CMP_EQ_OQ)));
+    const bool zeros = !_mm256_testz_ps(any_zero, livef);
+    __m256 za = zero, pa0 = zero, zb = zero, pb0 = zero, zc = zero, pc0 = zero;
+    if (zeros) {
+      sa = ZeroRule(sa, pxv, pyv, s.ax, s.ay, za, pa0);
+      sb = ZeroRule(sb, pxv, pyv, s.bx, s.by, zb, pb0);
+      sc = ZeroRule(sc, pxv, pyv, s.cx, s.cy, zc, pc0);
     }
 
-    auto store = [](float* p, __m256 v) { _mm256_store_ps(p, v); };
-    auto storei = [](int* p, __m256i v) { _mm256_store_si256(reinterpret_cast<__m256i*>(p), v); };
-    storei(cur_, cur), storei(a_, a), storei(b_, b), storei(c_, c);
-    store(ax_, ax), store(ay_, ay), store(az_, az), store(at_, at);
-    store(bx_, bx), store(by_, by), store(bz_, bz), store(bt_, bt);
-    store(cx_, cx), store(cy_, cy), store(cz_, cz), store(ct_, ct);
-    store(wa_, wa), store(wb_, wb), store(wc_, wc), store(zin_, zin), store(tin_, tin);
-    storei(steps_, steps);
-    alignas(32) int lane_steps0[kLanes], lane_end[kLanes], lane_bound[kLanes], lane_counts[3][kLanes];
-    storei(lane_steps0, steps0), storei(lane_end, ended), storei(lane_bound, bound);
-    storei(lane_counts[0], ties), storei(lane_counts[1], points), storei(lane_counts[2], no_weight);
-    for (int i = 0; i < kLanes; ++i) {
-      n_.ties += uint64_t(lane_counts[0][i]);
-      n_.zero_length += uint64_t(lane_counts[1][i]);
-      n_.no_weight += uint64_t(lane_counts[2][i]);
+    const __m256 pa = _mm256_cmp_ps(sa, zero, _CMP_GT_OQ), na = _mm256_cmp_ps(sa, zero, _CMP_LT_OQ);
+    const __m256 pb = _mm256_cmp_ps(sb, zero, _CMP_GT_OQ), nb = _mm256_cmp_ps(sb, zero, _CMP_LT_OQ);
+    const __m256 pc = _mm256_cmp_ps(sc, zero, _CMP_GT_OQ), nc = _mm256_cmp_ps(sc, zero, _CMP_LT_OQ);
+    const __m256 b_nonzero = _mm256_cmp_ps(sb, zero, _CMP_NEQ_UQ), c_nonzero = _mm256_cmp_ps(sc, zero, _CMP_NEQ_UQ);
+    // The scalar decision tree's leaves (evfray_fast.cpp, Walk), as masks.
+    const __m256 pa_pb = _mm256_and_ps(pa, pb), na_nc = _mm256_and_ps(na, nc);
+    const __m256 c_weighted = _mm256_and_ps(pa, nb);  // leaves by (a, b, d)
+    const __m256 b_weighted = _mm256_and_ps(na, pc);  // leaves by (a, d, c)
+    const __m256 a_weighted =                          // leaves by (d, b, c)
+        _mm256_or_ps(_mm256_and_ps(pa_pb, c_nonzero), _mm256_and_ps(na_nc, b_nonzero));
+    const __m256 sb_undecided = _mm256_andnot_ps(_mm256_or_ps(pb, nb), pa);  // d straight behind b
+    const __m256 sc_undecided = _mm256_andnot_ps(_mm256_or_ps(pc, nc), na);  // d straight behind c
+    const __m256 rep_c = _mm256_or_ps(_mm256_or_ps(c_weighted, sc_undecided), _mm256_andnot_ps(c_nonzero, pa_pb));
+    const __m256 rep_b = _mm256_or_ps(_mm256_or_ps(b_weighted, sb_undecided), _mm256_andnot_ps(b_nonzero, na_nc));
+    const __m256 rep_a = _mm256_andnot_ps(_mm256_or_ps(rep_b, rep_c), _mm256_castsi256_ps(ones));
+
+    if (zeros) {
+      // Counted where the scalar walk evaluates the edge: sa always, sb when sa > 0 or both
+      // sa and sc < 0, sc when sa < 0 or both sa and sb > 0.
+      const __m256 eval_b = _mm256_or_ps(pa, na_nc), eval_c = _mm256_or_ps(na, pa_pb);
+      auto count = [&](__m256 zmask, __m256 pmask, __m256 eval) {
+        const __m256 e = _mm256_and_ps(eval, livef);
+        s.ties = _mm256_sub_epi32(s.ties, _mm256_castps_si256(_mm256_and_ps(e, _mm256_andnot_ps(pmask, zmask))));
+        s.points = _mm256_sub_epi32(s.points, _mm256_castps_si256(_mm256_and_ps(e, pmask)));
+      };
+      count(za, pa0, _mm256_castsi256_ps(ones));
+      count(zb, pb0, eval_b);
+      count(zc, pc0, eval_c);
     }
+
+    // New weights: the scalar leaves' assignments.
+    const __m256 nwa = _mm256_blendv_ps(_mm256_blendv_ps(s.wa, sc, b_weighted), _mm256_xor_ps(sb, sign), c_weighted);
+    const __m256 nwb = _mm256_blendv_ps(_mm256_blendv_ps(s.wb, _mm256_max_ps(_mm256_xor_ps(sc, sign), zero), a_weighted),
+                                        sa, c_weighted);
+    const __m256 nwc = _mm256_blendv_ps(_mm256_blendv_ps(s.wc, _mm256_max_ps(sb, zero), a_weighted),
+                                        _mm256_xor_ps(sa, sign), b_weighted);
+    s.wa = nwa, s.wb = nwb, s.wc = nwc;
+    const __m256i ra = _mm256_castps_si256(rep_a), rb = _mm256_castps_si256(rep_b), rc = _mm256_castps_si256(rep_c);
+    const __m256i drop = _mm256_blendv_epi8(_mm256_blendv_epi8(s.c, s.b, rb), s.a, ra);
+    s.a = _mm256_blendv_epi8(s.a, d, ra), s.b = _mm256_blendv_epi8(s.b, d, rb), s.c = _mm256_blendv_epi8(s.c, d, rc);
+    s.ax = _mm256_blendv_ps(s.ax, pxv, rep_a), s.ay = _mm256_blendv_ps(s.ay, pyv, rep_a);
+    s.az = _mm256_blendv_ps(s.az, pz, rep_a), s.at = _mm256_blendv_ps(s.at, pt, rep_a);
+    s.bx = _mm256_blendv_ps(s.bx, pxv, rep_b), s.by = _mm256_blendv_ps(s.by, pyv, rep_b);
+    s.bz = _mm256_blendv_ps(s.bz, pz, rep_b), s.bt = _mm256_blendv_ps(s.bt, pt, rep_b);
+    s.cx = _mm256_blendv_ps(s.cx, pxv, rep_c), s.cy = _mm256_blendv_ps(s.cy, pyv, rep_c);
+    s.cz = _mm256_blendv_ps(s.cz, pz, rep_c), s.ct = _mm256_blendv_ps(s.ct, pt, rep_c);
+
+    // The exit face's slot among the tet's neighbours: the dropped id's rank (ids < 2^31, so a
+    // signed compare is the unsigned one).
+    const __m256i rank = _mm256_sub_epi32(
+        _mm256_setzero_si256(),
+        _mm256_add_epi32(_mm256_add_epi32(_mm256_cmpgt_epi32(drop, s.a), _mm256_cmpgt_epi32(drop, s.b)),
+                         _mm256_cmpgt_epi32(drop, s.c)));
+    const __m256i next =
+        _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), tets_ + 1, _mm256_add_epi32(rec, rank), live, 4);
+
+    const __m256 sum = _mm256_add_ps(_mm256_add_ps(s.wa, s.wb), s.wc);
+    const __m256 weighted = _mm256_cmp_ps(sum, zero, _CMP_GT_OQ);
+    const __m256 inv = _mm256_div_ps(_mm256_set1_ps(1.0f), sum);
+    const __m256 zw = _mm256_mul_ps(_mm256_fmadd_ps(s.wa, s.az, _mm256_fmadd_ps(s.wb, s.bz, _mm256_mul_ps(s.wc, s.cz))), inv);
+    const __m256 tw = _mm256_mul_ps(_mm256_fmadd_ps(s.wa, s.at, _mm256_fmadd_ps(s.wb, s.bt, _mm256_mul_ps(s.wc, s.ct))), inv);
+    const __m256 zout = _mm256_blendv_ps(s.zin, zw, weighted), tout = _mm256_blendv_ps(s.tin, tw, weighted);
+    s.no_weight = _mm256_sub_epi32(s.no_weight, _mm256_castps_si256(_mm256_andnot_ps(weighted, livef)));
+    s.steps = _mm256_sub_epi32(s.steps, live);
+
+    // Rounding at a sliver can put the exit a hair before the entry: no segment.
+    const __m256 seg = _mm256_and_ps(livef, _mm256_cmp_ps(zout, s.zin, _CMP_GT_OQ));
+    _mm256_store_ps(&seg_t_[j][g * kLanes], tout);
+    _mm256_store_ps(&seg_z_[j][g * kLanes], zout);
+    _mm256_store_ps(&seg_dz_[j][g * kLanes], _mm256_sub_ps(zout, s.zin));
+    seg_bits_[j] |= _mm256_movemask_ps(seg) << (g * kLanes);
+    s.zin = _mm256_blendv_ps(s.zin, zout, seg), s.tin = _mm256_blendv_ps(s.tin, tout, seg);
+
+    const __m256i leaves = _mm256_and_si256(live, _mm256_cmpeq_epi32(next, _mm256_set1_epi32(int(kBoundary))));
+    s.ended = _mm256_or_si256(s.ended, leaves);
+    s.live = _mm256_andnot_si256(leaves, live);
+    s.cur = _mm256_blendv_epi8(s.cur, next, s.live);
+    return true;
+  }
+
+  // One round: up to kSegmentBatch steps of every busy lane, the groups' steps interleaved (two
+  // independent dependency chains), then each lane's batch coloured.
+  void Round() {
+    for (int i = 0; i < kRays && next_ < waiting_.size(); ++i)
+      if (!busy_[i]) Start(i, waiting_[next_++]);
+    ++n_.lane_rounds;
+    for (int j = 0; j < kSegmentBatch; ++j) seg_bits_[j] = 0;
+    Group g0 = Load(0), g1 = Load(1);
+    for (int j = 0; j < kSegmentBatch; ++j) {
+      const bool w0 = Step(g0, 0, j);
+      const bool w1 = Step(g1, 1, j);
+      if (!w0 && !w1) break;
+    }
+    Store(0, g0);
+    Store(1, g1);
+    const int* lane_steps0 = steps0_;
+    const int* lane_end = ended_;
+    const int* lane_bound = bound_;
 
     // Each busy lane's batch: coloured and composited in order, as the scalar walk does after its
     // batch of steps.
-    for (int i = 0; i < kLanes; ++i) {
+    for (int i = 0; i < kRays; ++i) {
       if (!busy_[i]) continue;
       Ray& ray = ray_[i];
       const int walked = steps_[i] - lane_steps0[i];
@@ -360,18 +389,19 @@ class LaneWalk {
   std::size_t next_ = 0;  // waiting_[next_] is the next ray to start
 
   // The lanes' walk state between rounds.
-  alignas(32) int cur_[kLanes] = {}, a_[kLanes] = {}, b_[kLanes] = {}, c_[kLanes] = {}, steps_[kLanes] = {},
-                  busy_[kLanes] = {};
-  alignas(32) float ax_[kLanes] = {}, ay_[kLanes] = {}, az_[kLanes] = {}, at_[kLanes] = {};
-  alignas(32) float bx_[kLanes] = {}, by_[kLanes] = {}, bz_[kLanes] = {}, bt_[kLanes] = {};
-  alignas(32) float cx_[kLanes] = {}, cy_[kLanes] = {}, cz_[kLanes] = {}, ct_[kLanes] = {};
-  alignas(32) float wa_[kLanes] = {}, wb_[kLanes] = {}, wc_[kLanes] = {};
-  alignas(32) float px_[kLanes] = {}, py_[kLanes] = {}, zin_[kLanes] = {}, tin_[kLanes] = {};
-  Ray ray_[kLanes];
+  alignas(32) int cur_[kRays] = {}, a_[kRays] = {}, b_[kRays] = {}, c_[kRays] = {}, steps_[kRays] = {},
+                  busy_[kRays] = {};
+  alignas(32) int steps0_[kRays] = {}, ended_[kRays] = {}, bound_[kRays] = {};  // of the last round
+  alignas(32) float ax_[kRays] = {}, ay_[kRays] = {}, az_[kRays] = {}, at_[kRays] = {};
+  alignas(32) float bx_[kRays] = {}, by_[kRays] = {}, bz_[kRays] = {}, bt_[kRays] = {};
+  alignas(32) float cx_[kRays] = {}, cy_[kRays] = {}, cz_[kRays] = {}, ct_[kRays] = {};
+  alignas(32) float wa_[kRays] = {}, wb_[kRays] = {}, wc_[kRays] = {};
+  alignas(32) float px_[kRays] = {}, py_[kRays] = {}, zin_[kRays] = {}, tin_[kRays] = {};
+  Ray ray_[kRays];
   // A round's segments, step by step: exit scalar, depth, depth gained, and which lanes made one.
-  alignas(32) float seg_t_[kSegmentBatch][kLanes];
-  alignas(32) float seg_z_[kSegmentBatch][kLanes];
-  alignas(32) float seg_dz_[kSegmentBatch][kLanes];
+  alignas(32) float seg_t_[kSegmentBatch][kRays];
+  alignas(32) float seg_z_[kSegmentBatch][kRays];
+  alignas(32) float seg_dz_[kSegmentBatch][kRays];
   int seg_bits_[kSegmentBatch];
 };
 
