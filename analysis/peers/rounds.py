@@ -151,6 +151,11 @@ class VtkParticipant(Participant):
         return keep
 
 
+# A tetcast renderer named RENDERER@VARIANT runs with the variant's scene overrides:
+# evfray-fast@scalar is evfray-fast's one-ray-at-a-time walk beside its AVX2 lanes (scene key simd).
+TETCAST_VARIANTS = {"": [], "scalar": ["--set", "simd=off"]}
+
+
 class TetcastParticipant(Participant):
     kind = "tetcast"
 
@@ -160,9 +165,9 @@ class TetcastParticipant(Participant):
 
     def run_once(self, work: Path, log: str) -> dict[str, Any]:
         png, metrics = work / f"{self.name}.png", work / f"{self.name}.json"
-        cmd = [self.tetcast, "render", "--mesh", self.mesh, "--algorithm", self.name, "--scene", self.scene,
-               "--size", str(self.size), "--threads", str(self.threads), "--image", str(png),
-               "--metrics", str(metrics), "--quiet"]
+        cmd = [self.tetcast, "render", "--mesh", self.mesh, "--algorithm", self.name.partition("@")[0],
+               "--scene", self.scene, "--size", str(self.size), "--threads", str(self.threads), "--image", str(png),
+               "--metrics", str(metrics), "--quiet"] + TETCAST_VARIANTS.get(self.name.partition("@")[2], [])
         m = run_measured(cmd, cwd=None, time_limit_s=self.limit)
         with open(log, "a", encoding="utf-8") as f:
             f.write(f"$ {' '.join(cmd)}\n{m.output}(exit status {m.returncode})\n")

@@ -566,10 +566,12 @@ properties:
         items: {type: integer, minimum: 1, maximum: 1024}
         default: [1]
       renderers:
-        description: tetcast's renderers timed beside the peers (every peer row pairs with every renderer)
+        description: >
+          tetcast's renderers timed beside the peers (every peer row pairs with every renderer);
+          evfray-fast@scalar is evfray-fast with simd off (its scalar walk)
         type: array
         uniqueItems: true
-        items: {$ref: "#/$defs/algorithm"}
+        items: {anyOf: [{$ref: "#/$defs/algorithm"}, {const: evfray-fast@scalar}]}
         default: [evfray-fast, evfray]
       rounds: {type: integer, minimum: 1, default: 5, description: "alternating rounds; a ratio is the median of the per-round ratios"}
       scene: {type: string, minLength: 1, default: peer-vfray}

@@ -221,3 +221,23 @@ def test_build_job_skips_an_absent_source_but_refuses_a_wrong_one(tmp_path, monk
         rounds.build_authors(wrong, 64, str(tmp_path / "b"), str(tmp_path / "s"), str(tmp_path / "w.json"),
                              str(tmp_path / "log"))
     assert not (tmp_path / "w.json").exists()
+
+
+def test_a_tetcast_variant_runs_its_renderer_with_the_variants_overrides(monkeypatch, tmp_path):
+    """evfray-fast@scalar is evfray-fast with simd off; a plain name adds nothing."""
+    seen: list[list[str]] = []
+
+    class Stop(Exception):
+        pass
+
+    def fake_run(cmd, **_):
+        seen.append(cmd)
+        raise Stop
+
+    monkeypatch.setattr(rounds, "run_measured", fake_run)
+    for name in ("evfray-fast@scalar", "evfray-fast"):
+        with pytest.raises(Stop):
+            rounds.TetcastParticipant(name, "tetcast", "m.tcm", "peer-vfray", 64, 1, 10).run_once(tmp_path, str(tmp_path / "log"))
+    scalar, lanes = seen
+    assert scalar[scalar.index("--algorithm") + 1] == "evfray-fast" and scalar[-2:] == ["--set", "simd=off"]
+    assert lanes[lanes.index("--algorithm") + 1] == "evfray-fast" and "--set" not in lanes
