@@ -206,11 +206,21 @@ class LaneWalk {
     const __m256i rec = _mm256_mullo_epi32(s.cur, _mm256_set1_epi32(5));
     const __m256i xr = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), tets_, rec, live, 4);
     const __m256i d = _mm256_xor_si256(_mm256_xor_si256(xr, s.a), _mm256_xor_si256(s.b, s.c));
-    const __m256i vi = _mm256_slli_epi32(d, 2);
-    const __m256 pxv = _mm256_sub_ps(_mm256_mask_i32gather_ps(zero, verts_, vi, livef, 4), s.px);
-    const __m256 pyv = _mm256_sub_ps(_mm256_mask_i32gather_ps(zero, verts_ + 1, vi, livef, 4), s.py);
-    const __m256 pz = _mm256_mask_i32gather_ps(zero, verts_ + 2, vi, livef, 4);
-    const __m256 pt = _mm256_mask_i32gather_ps(zero, verts_ + 3, vi, livef, 4);
+    // The fourth vertices' 16-byte records by eight loads and a 4 x 4 transpose in each half (a
+    // dead lane reads vertex 0): shorter than four gathers in the step's chain.
+    alignas(32) int idx[kLanes];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(idx), _mm256_and_si256(d, live));
+    auto rec2 = [&](int lo, int hi) {
+      return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(verts_ + 4 * std::size_t(unsigned(idx[lo])))),
+                                  _mm_loadu_ps(verts_ + 4 * std::size_t(unsigned(idx[hi]))), 1);
+    };
+    const __m256 r0 = rec2(0, 4), r1 = rec2(1, 5), r2 = rec2(2, 6), r3 = rec2(3, 7);
+    const __m256 t0 = _mm256_unpacklo_ps(r0, r1), t1 = _mm256_unpackhi_ps(r0, r1);
+    const __m256 t2 = _mm256_unpacklo_ps(r2, r3), t3 = _mm256_unpackhi_ps(r2, r3);
+    const __m256 pxv = _mm256_sub_ps(_mm256_shuffle_ps(t0, t2, 0x44), s.px);
+    const __m256 pyv = _mm256_sub_ps(_mm256_shuffle_ps(t0, t2, 0xEE), s.py);
+    const __m256 pz = _mm256_shuffle_ps(t1, t3, 0x44);
+    const __m256 pt = _mm256_shuffle_ps(t1, t3, 0xEE);
 
     // Edge(P, K) = P.x K.y - P.y K.x, two products and a difference, not fused.
     __m256 sa = _mm256_sub_ps(_mm256_mul_ps(pxv, s.ay), _mm256_mul_ps(pyv, s.ax));
