@@ -20,7 +20,9 @@
 //     the thesis and psi integrators are called without a virtual call;
 //   - the walk runs a batch of steps ahead of the integration, which colours the batch's
 //     segments in vectorized passes (Walk);
-//   - vertices and tets renumbered along a Morton curve, 20 bytes of connectivity per tet.
+//   - vertices and tets renumbered along a Morton curve, 20 bytes of connectivity per tet;
+//   - on AVX2 builds in float, 16 rays walked at once on vector lanes (evfray_fast_lanes.h), with
+//     the scalar walk's arithmetic lane by lane (scene key simd: off walks one ray at a time).
 // Threads take groups of visible faces or image tiles (work_split) from a shared counter; each
 // run's colour is computed by one thread from the same inputs, and the compositor orders a
 // pixel's runs by depth, so the image does not depend on the thread count or the split.

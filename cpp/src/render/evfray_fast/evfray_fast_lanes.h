@@ -1,16 +1,18 @@
-// `evfray-fast`'s walk on AVX2 lanes: 8 rays in flight per worker, each lane walking its own ray
-// with the scalar walk's arithmetic (evfray_fast.cpp, Walk), so that images, tet steps and every
-// counter are the scalar walk's bit for bit.
+// `evfray-fast`'s walk on AVX2 lanes: 16 rays in flight per worker, two vectors of 8 lanes walked
+// in turn, each lane walking its own ray with the scalar walk's arithmetic (evfray_fast.cpp, Walk),
+// so that images, tet steps and every counter are the scalar walk's bit for bit.
 //
 // Why lanes: the scalar walk's exit decision is two data-dependent branches a step that no
 // predictor learns on an unstructured mesh, and every branch-free scalar form made the step wait
 // for its whole dependency chain (docs/performance.md, section 7). Eight independent rays in one
-// vector give the processor eight chains at once, and the decision becomes compares and blends.
+// vector give the processor eight chains at once, and the decision becomes compares and blends;
+// a second vector, walked in turn, overlaps its chain of loads with the first's.
 //
 // How:
-//   - a step gathers the tet's vertex XOR and the fourth vertex's screen record for all lanes,
-//     computes all three edge functions, applies the exact-zero rules (tie break, point edge) by
-//     blends, decides the exit face by masks and gathers the next tet;
+//   - a step gathers the tet's vertex XOR for all lanes, loads the fourth vertices' screen
+//     records (and transposes them), computes all three edge functions, applies the exact-zero
+//     rules (tie break, point edge) by blends, decides the exit face by masks and gathers the
+//     next tet;
 //   - lanes walk in rounds of kSegmentBatch steps. A round is each of its rays' next batch of the
 //     scalar walk: a ray starts only at a round's start, so its batches end where the scalar
 //     walk's do, and the batch's segments are coloured and composited by the policy's Colors as
@@ -60,8 +62,8 @@ inline constexpr int kGroups = 2;  // vectors walked in turn
 inline constexpr int kRays = kLanes * kGroups;
 
 // Policy: a segment policy (evfray_fast_segment.h). Counters: the worker's counters (ties,
-// zero_length, no_weight, step_bound, crossings, lane_rounds). Finish: finish(pixel, RunResult, RayAccumulator)
-// takes each ended ray.
+// zero_length, no_weight, step_bound, crossings, lane_rounds). Finish: finish(pixel, RunResult,
+// RayAccumulator) takes each ended ray.
 template <typename Policy, typename Counters, typename Finish>
 class LaneWalk {
  public:
