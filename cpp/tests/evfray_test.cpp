@@ -68,9 +68,10 @@ TEST(evfray, OppositeVertexProjectionFindsThePlaneExit) {
   int checked = 0;
   for (int trial = 0; trial < 4000; ++trial) {
     const auto v = RandomTet<double>(rng);
-    const ScreenVertex<double>* pv[4] = {&v[0], &v[1], &v[2], &v[3]};
     evf::TetRecord rec{{0, 1, 2, 3}, {0, 0, 0, 0}};
     std::shuffle(rec.v, rec.v + 4, rng);  // vertex ids decide the canonical edge order only
+    std::array<ScreenVertex<double>, 4> vl;  // the vertex list: local vertex k is vertex rec.v[k]
+    for (int k = 0; k < 4; ++k) vl[rec.v[k]] = v[k];
     for (int entry = 0; entry < 4; ++entry) {
       const int* f = evf::kFace[entry];
       const double area = (v[f[1]].x - v[f[0]].x) * (v[f[2]].y - v[f[0]].y) -
@@ -94,13 +95,117 @@ TEST(evfray, OppositeVertexProjectionFindsThePlaneExit) {
       }
       ASSERT_GE(truth, 0);
       ASSERT_GT(z_truth, z_in);
-      const evf::ExitChoice c = evf::CmpNxFc(rec, pv, entry, px, py, 1e-9, DegenerateStrategy::kPerturb);
+      const evf::ExitChoice c = evf::CmpNxFc(rec, vl.data(), entry, px, py, 1e-9, DegenerateStrategy::kPerturb);
       EXPECT_EQ(c.local, truth) << "trial " << trial << " entry " << entry;
       EXPECT_EQ(c.near, 0);
       ++checked;
     }
   }
   EXPECT_GT(checked, 4000);
+}
+
+// CmpNxFc decides in two passes (signs first, the full decision only when they do not settle it).
+// This is the one-pass decision it replaced, kept as the specification: every line's sign,
+// nearness and symbolic side, then the certain signs, then the degenerate strategy.
+template <typename Real>
+evf::ExitChoice OnePassExit(const evf::TetRecord& tet, const ScreenVertex<Real>* const v[4], int entry, Real px,
+                            Real py, Real eps, DegenerateStrategy strategy) {
+  const int* f = evf::kFace[entry];
+  const ScreenVertex<Real>& P = *v[entry];
+  const ScreenVertex<Real>&A = *v[f[0]], &B = *v[f[1]], &C = *v[f[2]];
+  const bool ccw = (B.x - A.x) * (C.y - A.y) - (C.x - A.x) * (B.y - A.y) > 0;
+  int sign[3], symbolic[3], certain[3], near = 0;
+  bool is_near[3];
+  for (int j = 0; j < 3; ++j) {
+    const int m = f[j];
+    const bool p_low = tet.v[entry] < tet.v[m];
+    const ScreenVertex<Real>& lo = p_low ? P : *v[m];
+    const ScreenVertex<Real>& hi = p_low ? *v[m] : P;
+    const Real dx = hi.x - lo.x, dy = hi.y - lo.y;
+    const Real e = dx * (py - lo.y) - dy * (px - lo.x);
+    const bool flip = p_low != ccw;
+    const Real t = flip ? -e : e;
+    sign[j] = (t > 0) - (t < 0);
+    const Real len2 = dx * dx + dy * dy;
+    is_near[j] = len2 > 0 && std::abs(e) <= eps * len2;
+    near += is_near[j];
+    const int s = dy != 0 ? (dy > 0 ? -1 : 1) : (dx > 0 ? 1 : -1);
+    symbolic[j] = len2 > 0 ? (flip ? -s : s) : 0;
+    certain[j] = is_near[j] ? 0 : sign[j];
+  }
+  auto pick = [](const int s[3]) {
+    for (int j = 0; j < 3; ++j)
+      if (s[(j + 1) % 3] > 0 && s[(j + 2) % 3] < 0) return j;
+    return -1;
+  };
+  evf::ExitChoice c;
+  int j = pick(certain);
+  if (j >= 0) {
+    c.local = f[j];
+    return c;
+  }
+  c.near = near;
+  if (strategy == DegenerateStrategy::kNone) {
+    j = pick(sign);
+  } else if (strategy == DegenerateStrategy::kPerturb) {
+    int resolved[3];
+    for (int k = 0; k < 3; ++k) resolved[k] = is_near[k] ? symbolic[k] : sign[k];
+    j = pick(resolved);
+    c.perturbed = j >= 0 && near > 0;
+    if (j < 0) j = pick(sign);
+  } else {
+    j = near > 0 ? -1 : pick(sign);
+  }
+  c.local = j >= 0 ? f[j] : -1;
+  return c;
+}
+
+// On a coarse grid (vertices and pixels on small integers: exact zeros, collinear vertices,
+// repeated projections, zero-length lines, pixels on edges and vertices) and on random points with
+// pixels near the lines, the two-pass decision gives what the one-pass one gives, for every
+// strategy, entry face, vertex-id order and both precisions.
+template <typename Real>
+void ExpectTwoPassExitIsOnePass(uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> grid(0, 3);
+  std::uniform_real_distribution<double> u(0, 4);
+  const DegenerateStrategy strategies[3] = {DegenerateStrategy::kPerturb, DegenerateStrategy::kNone,
+                                            DegenerateStrategy::kUseSet};
+  long degenerate = 0, compared = 0;
+  for (int trial = 0; trial < 6000; ++trial) {
+    const bool coarse = trial % 2 == 0;
+    std::array<ScreenVertex<Real>, 4> v;
+    for (auto& p : v)
+      p = coarse ? ScreenVertex<Real>{Real(grid(rng)), Real(grid(rng)), Real(grid(rng)), 0}
+                 : ScreenVertex<Real>{Real(u(rng)), Real(u(rng)), Real(u(rng)), 0};
+    const ScreenVertex<Real>* pv[4] = {&v[0], &v[1], &v[2], &v[3]};
+    evf::TetRecord rec{{0, 1, 2, 3}, {0, 0, 0, 0}};
+    std::shuffle(rec.v, rec.v + 4, rng);
+    std::array<ScreenVertex<Real>, 4> vl;
+    for (int k = 0; k < 4; ++k) vl[rec.v[k]] = v[k];
+    // A pixel on the grid, or on the line between P and another vertex, moved by a hair.
+    const int a = grid(rng), b = (a + 1 + grid(rng) % 3) % 4;
+    const double w = u(rng) / 4, hair = coarse ? 0 : (u(rng) - 2) * 1e-7;
+    const Real px = coarse ? Real(grid(rng)) : Real(v[a].x + w * (v[b].x - v[a].x) + hair);
+    const Real py = coarse ? Real(grid(rng)) : Real(v[a].y + w * (v[b].y - v[a].y) - hair);
+    for (int entry = 0; entry < 4; ++entry)
+      for (const Real eps : {Real(0), Real(1e-5), Real(1e-2)})
+        for (const DegenerateStrategy st : strategies) {
+          const evf::ExitChoice want = OnePassExit(rec, pv, entry, px, py, eps, st);
+          const evf::ExitChoice got = evf::CmpNxFc(rec, vl.data(), entry, px, py, eps, st);
+          ASSERT_EQ(got.local, want.local) << "trial " << trial << " entry " << entry << " eps " << eps;
+          ASSERT_EQ(got.near, want.near) << "trial " << trial << " entry " << entry << " eps " << eps;
+          ASSERT_EQ(got.perturbed, want.perturbed) << "trial " << trial << " entry " << entry;
+          degenerate += want.near > 0 || want.local < 0;
+          ++compared;
+        }
+  }
+  EXPECT_GT(degenerate, compared / 20);  // the degenerate paths are exercised, not only the common one
+}
+
+TEST(evfray, TwoPassExitDecisionIsTheOnePassOne) {
+  ExpectTwoPassExitIsOnePass<float>(3);
+  ExpectTwoPassExitIsOnePass<double>(5);
 }
 
 // The thesis's visibility test (the face plane meets the ray through the opposite vertex before

@@ -222,5 +222,56 @@ TEST(TransferFunction, GridLookupEqualsBinarySearch) {
   }
 }
 
+// Eval reads a whole grid cell's value when the cell lies inside one flat piece (or before the
+// first point or after the last). On random functions with flat and sloped pieces, steps, points on
+// cell boundaries and inside cells, gaps before the first point and after the last, and signed
+// zeros, it gives the formula's bits (every component, the sign of a zero included) at every t
+// tried: a grid of t, every point, its neighbours and the cell boundaries around it.
+TEST(TransferFunction, CellValuesAreTheFormulasBits) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::uniform_int_distribution<int> pick(0, 5);
+  const double zeros[2] = {0.0, -0.0};
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<TfPoint> pts;
+    double t = trial % 3 == 0 ? 0.0 : u(rng) * 0.2;
+    TfSample v{u(rng), zeros[trial % 2], u(rng), u(rng) * 3};
+    const int n = 1 + pick(rng) + pick(rng);
+    for (int i = 0; i < n; ++i) {
+      pts.push_back({t, v});
+      const int kind = pick(rng);
+      if (kind <= 1) v = {u(rng), zeros[i % 2], kind ? v.b : zeros[(i + 1) % 2], u(rng)};  // a slope or a step
+      // the next point: on a cell boundary, at the same t (a step), or anywhere
+      const double next = kind == 2 ? std::floor((t + u(rng) * 0.3) * 1024) / 1024 : kind == 3 ? t : t + u(rng) * 0.3;
+      t = std::min(1.0, std::max(t, next));
+    }
+    const TransferFunction tf(pts, "test");
+    auto reference = [&](double x) {
+      const auto it = std::upper_bound(pts.begin(), pts.end(), x, [](double y, const TfPoint& p) { return y < p.t; });
+      if (it == pts.begin()) return pts.front().v;
+      if (it == pts.end()) return pts.back().v;
+      const TfPoint& a = *(it - 1);
+      const TfPoint& b = *it;
+      const double w = (x - a.t) / (b.t - a.t);
+      return TfSample{a.v.r + w * (b.v.r - a.v.r), a.v.g + w * (b.v.g - a.v.g), a.v.b + w * (b.v.b - a.v.b),
+                      a.v.tau + w * (b.v.tau - a.v.tau)};
+    };
+    std::vector<double> ts;
+    for (int i = 0; i <= 4096; ++i) ts.push_back(i / 4096.0 + u(rng) / 8192);
+    for (const auto& p : pts) {
+      const double cell = std::floor(p.t * 1024) / 1024;
+      ts.insert(ts.end(), {p.t, std::nextafter(p.t, 0.0), std::nextafter(p.t, 1.0), cell, cell + 1.0 / 1024,
+                           std::nextafter(cell, 0.0), std::nextafter(cell + 1.0 / 1024, 0.0)});
+    }
+    for (double x : ts) {
+      if (!(x >= 0 && x <= 1)) continue;
+      const TfSample a = tf.Eval(x), b = reference(x);
+      ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0)
+          << "trial " << trial << " t=" << x << ": " << a.r << " " << a.g << " " << a.b << " " << a.tau << " vs "
+          << b.r << " " << b.g << " " << b.b << " " << b.tau;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace tetcast

@@ -56,7 +56,9 @@ class PsiIntegrator final : public Integrator {
   std::size_t Bytes() const override { return table_.Bytes(); }
   // One linear piece from the transfer function's values at its ends (public for renderers that
   // reuse a segment's back value as the next front value; valid when !SplitsAtBreakpoints()).
-  SegmentColor Combine(const TfSample& f, const TfSample& b, double length) const {
+  // Forced inline: called once a segment from the renderers' walks (SegmentChain), where a call
+  // costs a fifth of the function (saved registers, the colour returned through memory).
+  [[gnu::always_inline]] SegmentColor Combine(const TfSample& f, const TfSample& b, double length) const {
     const double df = f.tau * length, db = b.tau * length;
     const double alpha = -std::expm1(-0.5 * (df + db));
     if (!(alpha > 0)) return {};

@@ -213,34 +213,16 @@ struct ExitChoice {
   bool perturbed = false;
 };
 
-// CmpNxFc: the face the ray through (px, py) leaves the tet by, having entered it through local
-// face `entry`, by projecting the opposite vertex P onto the entry face. In screen space that
-// projection is P's own (x, y). The segments from P to the entry face's vertices a, b, c cut the
-// entry triangle into three sub-triangles, which are the projections of the tet's other three
-// faces; the ray leaves by the face whose sub-triangle holds the pixel: the face opposite a when
-// the pixel lies between the lines P-b and P-c, and so on. Derivation: with barycentrics l of the
-// pixel and m of P in (a, b, c), the ray's point in the tet has weights l_k - w m_k on a, b, c
-// and w on P, growing from w = 0; it leaves when the first weight reaches 0, i.e. by the face
-// opposite the k with the smallest l_k / m_k among m_k > 0. Comparing l_a / m_a with l_b / m_b is
-// the sign of l_a m_b - l_b m_a, which is the side of the pixel of the line P-c (over the
-// triangle's area): so three 2D edge functions decide, no face parameters are needed, and the
-// rule holds wherever P projects (inside or outside the entry triangle).
-//
-// Each line is evaluated as the edge function of the mesh edge in canonical (vertex id) order, so
-// every tet around an edge sees the same value and neighbouring tets cannot disagree about the
-// side the ray passes on (such disagreement is how a walk loops around the tets sharing an edge,
-// as the authors' code can). A line closer to the pixel than eps times the edge's projected
-// length is a degenerate ray (through that edge; two or three lines: through P): with "perturb"
-// the pixel is moved by
-// (+e, +e^2), e -> 0, for that decision only (the rasterizer's tie-break, face_raster.h), so the
-// side is the sign of the edge's derivative along that direction; "none" takes the computed
-// signs as they are; "useset" reports the event and lets the walk search the Use-sets.
+// CmpNxFc's full decision, in one pass: every line's sign, nearness and symbolic side; the lines
+// near the pixel are set aside ("certain" signs); if the rest do not decide, the ray passes through
+// an edge or a vertex and the degenerate strategy decides. CmpNxFc calls it for the steps its
+// signs alone do not settle; out of line: rare, and it keeps the common step's code short.
 template <typename Real>
-TETCAST_EVF_STEP inline ExitChoice CmpNxFc(const TetRecord& tet, const ScreenVertex<Real>* const v[4], int entry, Real px,
-                                           Real py, Real eps, DegenerateStrategy strategy) {
+[[gnu::noinline]] ExitChoice CmpNxFcDegenerate(const TetRecord& tet, const ScreenVertex<Real>* vert_list, int entry,
+                                               Real px, Real py, Real eps, DegenerateStrategy strategy) {
   const int* f = kFace[entry];
-  const ScreenVertex<Real>& P = *v[entry];
-  const ScreenVertex<Real>&A = *v[f[0]], &B = *v[f[1]], &C = *v[f[2]];
+  const ScreenVertex<Real>& P = vert_list[tet.v[entry]];
+  const ScreenVertex<Real>&A = vert_list[tet.v[f[0]]], &B = vert_list[tet.v[f[1]]], &C = vert_list[tet.v[f[2]]];
   const bool ccw = (B.x - A.x) * (C.y - A.y) - (C.x - A.x) * (B.y - A.y) > 0;
   int sign[3], symbolic[3], certain[3];
   int near = 0;
@@ -248,8 +230,9 @@ TETCAST_EVF_STEP inline ExitChoice CmpNxFc(const TetRecord& tet, const ScreenVer
   for (int j = 0; j < 3; ++j) {
     const int m = f[j];
     const bool p_low = tet.v[entry] < tet.v[m];
-    const ScreenVertex<Real>& lo = p_low ? P : *v[m];
-    const ScreenVertex<Real>& hi = p_low ? *v[m] : P;
+    const ScreenVertex<Real>& V = vert_list[tet.v[m]];
+    const ScreenVertex<Real>& lo = p_low ? P : V;
+    const ScreenVertex<Real>& hi = p_low ? V : P;
     const Real dx = hi.x - lo.x, dy = hi.y - lo.y;
     const Real e = dx * (py - lo.y) - dy * (px - lo.x);
     // t = orientation of (a, b, c) times the edge function of P -> m.
@@ -296,6 +279,68 @@ TETCAST_EVF_STEP inline ExitChoice CmpNxFc(const TetRecord& tet, const ScreenVer
   return c;
 }
 
+// CmpNxFc: the face the ray through (px, py) leaves the tet by, having entered it through local
+// face `entry`, by projecting the opposite vertex P onto the entry face. In screen space that
+// projection is P's own (x, y). The segments from P to the entry face's vertices a, b, c cut the
+// entry triangle into three sub-triangles, which are the projections of the tet's other three
+// faces; the ray leaves by the face whose sub-triangle holds the pixel: the face opposite a when
+// the pixel lies between the lines P-b and P-c, and so on. Derivation: with barycentrics l of the
+// pixel and m of P in (a, b, c), the ray's point in the tet has weights l_k - w m_k on a, b, c
+// and w on P, growing from w = 0; it leaves when the first weight reaches 0, i.e. by the face
+// opposite the k with the smallest l_k / m_k among m_k > 0. Comparing l_a / m_a with l_b / m_b is
+// the sign of l_a m_b - l_b m_a, which is the side of the pixel of the line P-c (over the
+// triangle's area): so three 2D edge functions decide, no face parameters are needed, and the
+// rule holds wherever P projects (inside or outside the entry triangle).
+//
+// Each line is evaluated as the edge function of the mesh edge in canonical (vertex id) order, so
+// every tet around an edge sees the same value and neighbouring tets cannot disagree about the
+// side the ray passes on (such disagreement is how a walk loops around the tets sharing an edge,
+// as the authors' code can). A line closer to the pixel than eps times the edge's projected
+// length is a degenerate ray (through that edge; two or three lines: through P): with "perturb"
+// the pixel is moved by
+// (+e, +e^2), e -> 0, for that decision only (the rasterizer's tie-break, face_raster.h), so the
+// side is the sign of the edge's derivative along that direction; "none" takes the computed
+// signs as they are; "useset" reports the event and lets the walk search the Use-sets.
+// The common step pays only for what decides it: first the three signs alone; if they pick a
+// face j, only the two lines that decided it (the ones next to j) are tested for nearness, and if
+// neither is near, that face is the answer: those two signs are then certain ones, and no earlier
+// j can be picked by certain signs that the plain signs did not pick first. Any other step takes
+// the full decision (CmpNxFcDegenerate), which computes the same lines again. Same arithmetic, same
+// answers as the one pass alone.
+template <typename Real>
+TETCAST_EVF_STEP inline ExitChoice CmpNxFc(const TetRecord& tet, const ScreenVertex<Real>* vert_list, int entry, Real px,
+                                           Real py, Real eps, DegenerateStrategy strategy) {
+  const int* f = kFace[entry];
+  const ScreenVertex<Real>& P = vert_list[tet.v[entry]];
+  const ScreenVertex<Real>&A = vert_list[tet.v[f[0]]], &B = vert_list[tet.v[f[1]]], &C = vert_list[tet.v[f[2]]];
+  const bool ccw = (B.x - A.x) * (C.y - A.y) - (C.x - A.x) * (B.y - A.y) > 0;
+  Real dx[3], dy[3], e[3];
+  bool pos[3], neg[3];
+  for (int j = 0; j < 3; ++j) {
+    const int m = f[j];
+    const bool p_low = tet.v[entry] < tet.v[m];
+    const ScreenVertex<Real>& V = vert_list[tet.v[m]];
+    const ScreenVertex<Real>& lo = p_low ? P : V;
+    const ScreenVertex<Real>& hi = p_low ? V : P;
+    dx[j] = hi.x - lo.x, dy[j] = hi.y - lo.y;
+    e[j] = dx[j] * (py - lo.y) - dy[j] * (px - lo.x);
+    const Real t = p_low != ccw ? -e[j] : e[j];
+    pos[j] = t > 0;
+    neg[j] = t < 0;
+  }
+  auto is_near = [&](int j) {
+    const Real len2 = dx[j] * dx[j] + dy[j] * dy[j];
+    return len2 > 0 && std::abs(e[j]) <= eps * len2;
+  };
+  const int by_sign = (pos[1] && neg[2]) ? 0 : (pos[2] && neg[0]) ? 1 : (pos[0] && neg[1]) ? 2 : -1;
+  if (by_sign >= 0 && !is_near((by_sign + 1) % 3) && !is_near((by_sign + 2) % 3)) {
+    ExitChoice c;
+    c.local = f[by_sign];
+    return c;
+  }
+  return CmpNxFcDegenerate(tet, vert_list, entry, px, py, eps, strategy);
+}
+
 // CmT: the test inside VF for whether the face is already in computedFaces.
 template <typename Real>
 TETCAST_EVF_STEP inline int32_t CmT(const Worker<Real>& w, uint32_t slot) {
@@ -313,10 +358,10 @@ TETCAST_EVF_STEP inline FaceParams<Real> RdFc(Worker<Real>& w, int32_t pos) {
 // in compFaceTet. Only the exit side's slot is written: rays are parallel, so every ray crosses
 // a face from the same side, and the entry side's slot would never be read.
 template <typename Real>
-TETCAST_EVF_STEP inline FaceParams<Real> CmpFc(Worker<Real>& w, uint32_t slot, const ScreenVertex<Real>* const v[4],
-                                               int local) {
+TETCAST_EVF_STEP inline FaceParams<Real> CmpFc(Worker<Real>& w, uint32_t slot, const TetRecord& tet,
+                                               const ScreenVertex<Real>* vert_list, int local) {
   const int* f = kFace[local];
-  const FaceParams<Real> p = ComputeFaceParams(*v[f[0]], *v[f[1]], *v[f[2]]);
+  const FaceParams<Real> p = ComputeFaceParams(vert_list[tet.v[f[0]]], vert_list[tet.v[f[1]]], vert_list[tet.v[f[2]]]);
   w.comp_face_tet[slot] = static_cast<int32_t>(w.computed_faces.size());
   w.computed_faces.push_back(p);
   w.computed_slots.push_back(slot);
@@ -332,9 +377,9 @@ TETCAST_EVF_STEP inline int FCBT(const TetRecord& next, uint32_t cur) {
 // RGB: composite the segment from depth z_in to z_in + dz (the chain reuses the last exit's
 // transfer-function value as this entry's).
 template <typename Real>
-TETCAST_EVF_STEP inline void RGB(RayAccumulator& acc, SegmentChain& chain, const FrameInput& frame, Real t_in,
-                                 Real t_out, Real dz) {
-  if (dz > 0) acc.Add(chain.Segment(t_in, t_out, double(dz) * frame.length_scale));
+TETCAST_EVF_STEP inline void RGB(RayAccumulator& acc, SegmentChain& chain, double length_scale, Real t_in, Real t_out,
+                                 Real dz) {
+  if (dz > 0) acc.Add(chain.Segment(t_in, t_out, double(dz) * length_scale));
 }
 
 // ClnBf: empty computedFaces, resetting only the compFaceTet slots it used.
@@ -506,6 +551,7 @@ class Kernel {
       RayAccumulator acc;
       const RunResult r = Walk<kPinned>(w, s.tet, s.local, x, y, z, t, steps_of(i, run), acc, on_step);
       ++w.n.boundary_entries;
+      w.n.face_crossings += r.crossings;
       sink(i, run, static_cast<std::size_t>(py) * width_ + px, r, acc);
       ++run;
     };
@@ -674,6 +720,13 @@ class Kernel {
     int32_t prev = kNoCell;
     Real z_in = z0, t_in = t0;
     const double term = frame_->scene.termination_opacity;
+    const double length_scale = frame_->length_scale;
+    // Loop invariants held in locals: the integrator's calls out of line (expm1) would otherwise
+    // make the compiler reload each from the kernel at every step.
+    const ScreenVertex<Real>* const vl = model_.vert_list.data();
+    const TetRecord* const tets = model_.tets.data();
+    const Real eps = tol_.bary;
+    const DegenerateStrategy strategy = strategy_;
     SegmentChain chain(frame_->integrator);
     for (long step = 0;; ++step) {
       if (step >= limit) {
@@ -683,10 +736,8 @@ class Kernel {
         }
         break;
       }
-      const TetRecord& T = model_.tets[cur];
-      const ScreenVertex<Real>* v[4] = {&model_.vert_list[T.v[0]], &model_.vert_list[T.v[1]],
-                                        &model_.vert_list[T.v[2]], &model_.vert_list[T.v[3]]};
-      const ExitChoice c = CmpNxFc(T, v, in, px, py, tol_.bary, strategy_);
+      const TetRecord& T = tets[cur];
+      const ExitChoice c = CmpNxFc(T, vl, in, px, py, eps, strategy);
       if (c.near) ++(c.near >= 2 ? w.n.vertex : w.n.edge);
       Real z_out, t_out;
       uint32_t next = cur;
@@ -696,24 +747,25 @@ class Kernel {
         const uint32_t slot = cur * 4 + static_cast<uint32_t>(c.local);
         on_step(slot);
         const int32_t pos = CmT(w, slot);
-        const FaceParams<Real> fp = pos >= 0 ? RdFc(w, pos) : CmpFc(w, slot, v, c.local);
+        const FaceParams<Real> fp = pos >= 0 ? RdFc(w, pos) : CmpFc(w, slot, T, vl, c.local);
         z_out = fp.Z(px, py);
         t_out = fp.T(px, py);
         if (fp.EdgeOn()) ++w.n.edge_on_exit;
         if (!kPinned) {
           next = T.con[c.local];
           if (next != cur) {
-            const TetRecord& N = model_.tets[next];
+            const TetRecord& N = tets[next];
             next_in = FCBT(N, cur);
             // Start the next tet's vertex and compFaceTet reads now, so that they overlap the
             // segment's integration instead of stalling the next CmpNxFc.
-            for (int k = 0; k < 4; ++k) __builtin_prefetch(&model_.vert_list[N.v[k]]);
+            for (int k = 0; k < 4; ++k) __builtin_prefetch(&vl[N.v[k]]);
             __builtin_prefetch(&w.comp_face_tet[static_cast<std::size_t>(next) * 4]);
           }
         }
-      } else if (strategy_ == DegenerateStrategy::kUseSet && c.near) {
+      } else if (strategy == DegenerateStrategy::kUseSet && c.near) {
         // The Use-set alternative: leave by the far end of this tet at the pixel and search the
         // tets around the vertex or edge for the one the ray continues in.
+        const ScreenVertex<Real>* v[4] = {&vl[T.v[0]], &vl[T.v[1]], &vl[T.v[2]], &vl[T.v[3]]};
         Real zmin, tmin;
         if (!TetDepthRange(v, px, py, tol_.bary, zmin, tmin, z_out, t_out)) z_out = z_in, t_out = t_in;
         if (!kPinned) {
@@ -742,9 +794,8 @@ class Kernel {
       }
       // Rounding near an edge can put the exit a hair before the entry: no segment, no step back.
       if (!(z_out > z_in)) z_out = z_in, t_out = t_in;
-      ++r.crossings;
-      ++w.n.face_crossings;
-      RGB(acc, chain, *frame_, t_in, t_out, z_out - z_in);
+      ++r.crossings;  // the worker's face_crossings add the run's count once it ends (VF)
+      RGB(acc, chain, length_scale, t_in, t_out, z_out - z_in);
       r.z1 = z_out;
       if constexpr (kPinned) continue;  // Teste: back into the entry tet, through the same face
       if (acc.Done(term)) {
