@@ -5,9 +5,11 @@
 //
 //   tetcast-bench --case evfray:results/meshes/spx2.tcm:512 [--case ...] [--scene S] [--set K=V]
 //
-// A case's algorithm may carry its own thread count and work split, ALGORITHM@tN or
-// ALGORITHM@tN-tiles (threads=N, and work_split.mode=image-tiles), over the --set overrides: so one
-// process can time one and two threads interleaved, and their ratio comes from one run.
+// A case's algorithm may carry its own thread count and work split, ALGORITHM@tN,
+// ALGORITHM@tN-tiles or ALGORITHM@tN-faces (threads=N; and work_split.mode=image-tiles or
+// visible-faces, else the scene's split or the renderer's default), over the --set overrides: so
+// one process can time one and two threads and both splits interleaved, and their ratios come from
+// one run.
 //
 // The JSON context carries the git commit, compiler, flags and each mesh's sha256.
 #include <benchmark/benchmark.h>
@@ -35,24 +37,26 @@ namespace {
 struct BenchCase {
   std::string algorithm, mesh_path;
   int size = 512;
-  std::string variant;  // "" or "t<threads>" or "t<threads>-tiles"
+  std::string variant;  // "" or "t<threads>", "t<threads>-tiles", "t<threads>-faces"
   int threads = 0;      // 0: the scene's
-  bool tiles = false;
+  std::string split;    // "" (the scene's), "image-tiles" or "visible-faces"
 };
 
-// ALGORITHM@tN[-tiles] -> threads and split (the case's own overrides).
+// ALGORITHM@tN[-tiles|-faces] -> threads and split (the case's own overrides).
 void ParseVariant(const std::string& text, BenchCase& c) {
   const auto at = c.algorithm.find('@');
   if (at == std::string::npos) return;
   c.variant = c.algorithm.substr(at + 1);
   c.algorithm.resize(at);
   std::string_view v = c.variant;
-  if (v.ends_with("-tiles")) c.tiles = true, v.remove_suffix(6);
+  if (v.ends_with("-tiles")) c.split = "image-tiles", v.remove_suffix(6);
+  else if (v.ends_with("-faces")) c.split = "visible-faces", v.remove_suffix(6);
   const char* end = v.data() + v.size();
   const bool ok = v.size() >= 2 && v[0] == 't' && std::from_chars(v.data() + 1, end, c.threads).ptr == end;
   if (!ok || c.threads < 1 || c.threads > 1024)
     throw InputError("--case", text,
-                     "the variant after '@' must be tN or tN-tiles with N in [1, 1024], e.g. evfray@t2-tiles");
+                     "the variant after '@' must be tN, tN-tiles or tN-faces with N in [1, 1024], e.g. "
+                     "evfray@t2-tiles");
 }
 
 BenchCase ParseCase(const std::string& text) {
@@ -88,7 +92,7 @@ void RunCase(benchmark::State& state, BenchCase c, std::string scene_name, std::
   overrides.push_back("image.width=" + std::to_string(c.size));
   overrides.push_back("image.height=" + std::to_string(c.size));
   if (c.threads > 0) overrides.push_back("threads=" + std::to_string(c.threads));
-  if (c.tiles) overrides.push_back("work_split.mode=image-tiles");
+  if (!c.split.empty()) overrides.push_back("work_split.mode=" + c.split);
   std::string scene_file = scene_name;
   if (scene_file.empty()) {
     scene_file = dir + "/" + MeshName(c.mesh_path) + ".yaml";
@@ -133,7 +137,7 @@ int main(int argc, char** argv) {
   CLI::App app{"tetcast-bench: Google Benchmark cases render/<algorithm>/<dataset>/<size>"};
   std::vector<std::string> cases, overrides;
   std::string scene;
-  app.add_option("--case", cases, "ALGORITHM[@tN[-tiles]]:MESH:SIZE (repeatable)");
+  app.add_option("--case", cases, "ALGORITHM[@tN[-tiles|-faces]]:MESH:SIZE (repeatable)");
   app.add_option("--scene", scene, "Scene file or name (default: the dataset's own, else default)");
   app.add_option("--set", overrides, "Scene override KEY=VALUE (repeatable)");
   try {
