@@ -151,6 +151,7 @@ TEST(SegmentChain, GivesTheBitsOfTheIntegratorOnEveryKindOfSequence) {
     spec.psi_split_at_breakpoints = c.split;
     const auto integ = MakeIntegrator(spec, *c.tf, "test");
     SegmentChain chain(*integ);
+    BasicSegmentChain<true> inline_chain(*integ);  // EVF-Ray's: flat cells first, psi inline
     double t_in = 0.3, t_entry = t_in;
     int mismatches = 0, segments = 0;
     for (int i = 0; i < 4000; ++i) {
@@ -158,7 +159,9 @@ TEST(SegmentChain, GivesTheBitsOfTheIntegratorOnEveryKindOfSequence) {
       double t_out = kind < 2 ? specials[rng() % specials.size()] : u(rng);
       if (i == 1234) t_out = std::nan("");
       const double l = kind == 9 ? 0.0 : len(rng);
-      mismatches += !SameBits(chain.Segment(t_in, t_out, l), integ->Segment(t_in, t_out, l));
+      const SegmentColor want = integ->Segment(t_in, t_out, l);
+      mismatches += !SameBits(chain.Segment(t_in, t_out, l), want);
+      mismatches += !SameBits(inline_chain.Segment(t_in, t_out, l), want);
       ++segments;
       if (kind == 3) t_in = t_entry;                         // restart from the same entry
       else if (kind == 4) t_in = t_entry = u(rng);           // a new run
@@ -222,8 +225,8 @@ TEST(TransferFunction, GridLookupEqualsBinarySearch) {
   }
 }
 
-// Eval reads a whole grid cell's value when the cell lies inside one flat piece (or before the
-// first point or after the last). On random functions with flat and sloped pieces, steps, points on
+// EvalFlatCellsFirst reads a whole grid cell's value when the cell lies inside one flat piece (or
+// before the first point or after the last), and goes to Eval otherwise. On random functions with flat and sloped pieces, steps, points on
 // cell boundaries and inside cells, gaps before the first point and after the last, and signed
 // zeros, it gives the formula's bits (every component, the sign of a zero included) at every t
 // tried: a grid of t, every point, its neighbours and the cell boundaries around it.
@@ -265,7 +268,7 @@ TEST(TransferFunction, CellValuesAreTheFormulasBits) {
     }
     for (double x : ts) {
       if (!(x >= 0 && x <= 1)) continue;
-      const TfSample a = tf.Eval(x), b = reference(x);
+      const TfSample a = tf.EvalFlatCellsFirst(x), b = reference(x);
       ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0)
           << "trial " << trial << " t=" << x << ": " << a.r << " " << a.g << " " << a.b << " " << a.tau << " vs "
           << b.r << " " << b.g << " " << b.b << " " << b.tau;

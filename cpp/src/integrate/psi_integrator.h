@@ -56,9 +56,14 @@ class PsiIntegrator final : public Integrator {
   std::size_t Bytes() const override { return table_.Bytes(); }
   // One linear piece from the transfer function's values at its ends (public for renderers that
   // reuse a segment's back value as the next front value; valid when !SplitsAtBreakpoints()).
-  // Forced inline: called once a segment from the renderers' walks (SegmentChain), where a call
-  // costs a fifth of the function (saved registers, the colour returned through memory).
-  [[gnu::always_inline]] SegmentColor Combine(const TfSample& f, const TfSample& b, double length) const {
+  // Out of line, as GCC compiled it before CombineInline existed: over a body that is only a call
+  // to an always-inline function it inlined it into Bunyk's and ME-Ray's walks (+0.5% in the gate).
+  [[gnu::noinline]] SegmentColor Combine(const TfSample& f, const TfSample& b, double length) const {
+    return CombineInline(f, b, length);
+  }
+  // The same, forced inline (BasicSegmentChain<true>, EVF-Ray's walk): out of line, a fifth of
+  // the call was overhead (saved registers, the colour returned through memory).
+  [[gnu::always_inline]] SegmentColor CombineInline(const TfSample& f, const TfSample& b, double length) const {
     const double df = f.tau * length, db = b.tau * length;
     const double alpha = -std::expm1(-0.5 * (df + db));
     if (!(alpha > 0)) return {};

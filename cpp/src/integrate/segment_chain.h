@@ -18,9 +18,15 @@
 
 namespace tetcast {
 
-class SegmentChain {
+//
+// kInlineEnds: each end's value is looked up first among the transfer function's flat cells
+// (TransferFunction::EvalFlatCellsFirst, inline; the same bits as Eval) and the psi formula is
+// inlined (PsiIntegrator::CombineInline). EVF-Ray's walk uses it; the other renderers keep the
+// plain chain (SegmentChain), whose code it leaves as it was.
+template <bool kInlineEnds = false>
+class BasicSegmentChain {
  public:
-  explicit SegmentChain(const Integrator& integrator) : integrator_(integrator), form_(integrator.Form()) {
+  explicit BasicSegmentChain(const Integrator& integrator) : integrator_(integrator), form_(integrator.Form()) {
     if (form_ == Integrator::EndForm::kThesis) tf_ = &static_cast<const ThesisIntegrator&>(integrator).Tf();
     if (form_ == Integrator::EndForm::kPsi) {
       psi_ = &static_cast<const PsiIntegrator&>(integrator);
@@ -38,6 +44,7 @@ class SegmentChain {
       }
       case Integrator::EndForm::kPsi: {
         const TfSample f = Front(t_front);
+        if constexpr (kInlineEnds) return psi_->CombineInline(f, Back(t_back), length);
         return psi_->Combine(f, Back(t_back), length);
       }
       case Integrator::EndForm::kNone:
@@ -52,13 +59,17 @@ class SegmentChain {
   // Exact equality: walks hand scalars on unchanged; a NaN never matches and is evaluated.
   [[gnu::always_inline]] TfSample Front(double t) {
     if (t == back_t_) return back_;
-    if (t != front_t_) front_t_ = t, front_ = tf_->Eval(t);
+    if (t != front_t_) front_t_ = t, front_ = EvalTf(t);
     return front_;
   }
   [[gnu::always_inline]] const TfSample& Back(double t) {
     back_t_ = t;
-    back_ = tf_->Eval(t);
+    back_ = EvalTf(t);
     return back_;
+  }
+  [[gnu::always_inline]] TfSample EvalTf(double t) const {
+    if constexpr (kInlineEnds) return tf_->EvalFlatCellsFirst(t);
+    return tf_->Eval(t);
   }
 
   const Integrator& integrator_;
@@ -68,5 +79,7 @@ class SegmentChain {
   double back_t_ = std::numeric_limits<double>::quiet_NaN(), front_t_ = back_t_;
   TfSample back_{}, front_{};
 };
+
+using SegmentChain = BasicSegmentChain<>;
 
 }  // namespace tetcast

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "core/error.h"
 
@@ -25,27 +26,26 @@ TransferFunction::TransferFunction(std::vector<TfPoint> points, const std::strin
       breakpoints_.push_back(p.t);
   }
   grid_.resize(kGrid + 1);
+  cell_value_.assign(kGrid + 1, -1);
   const int n = static_cast<int>(points_.size());
   int k = -1;
   for (int c = 0; c <= kGrid; ++c) {
     const double t = double(c) / kGrid, t_next = double(c + 1) / kGrid;
     while (k + 1 < n && points_[k + 1].t <= t) ++k;
-    GridCell& cell = grid_[c];
-    cell.k = k;
-    cell.value = -1;
-    // The cell's t are [t, t_next) (t = 1 alone for the last): exact when no point lies inside.
-    cell.exact = c == kGrid || k + 1 >= n || points_[k + 1].t >= t_next;
-    if (!cell.exact) continue;
+    grid_[c] = k;
+    // t * kGrid is exact (a power of two), so the cell's t are [t, t_next) (t = 1 alone for the
+    // last): every one of them is in the interval [k, k + 1] when no point lies inside the cell.
+    if (!(c == kGrid || k + 1 >= n || points_[k + 1].t >= t_next)) continue;
     if (k < 0) {
-      cell.value = ConstantValue(points_.front().v);
+      cell_value_[c] = ConstantValue(points_.front().v);
     } else if (k + 1 >= n) {
-      cell.value = ConstantValue(points_.back().v);
+      cell_value_[c] = ConstantValue(points_.back().v);
     } else {
       const TfSample &a = points_[k].v, &b = points_[k + 1].v;
       if (a.r == b.r && a.g == b.g && a.b == b.b && a.tau == b.tau) {
         // Eval's formula with any w in [0, 1): b - a is a zero, w times it the same zero for all w.
         const double w = 0.5;
-        cell.value = ConstantValue(
+        cell_value_[c] = ConstantValue(
             {a.r + w * (b.r - a.r), a.g + w * (b.g - a.g), a.b + w * (b.b - a.b), a.tau + w * (b.tau - a.tau)});
       }
     }
@@ -53,13 +53,8 @@ TransferFunction::TransferFunction(std::vector<TfPoint> points, const std::strin
 }
 
 int TransferFunction::ConstantValue(const TfSample& v) {
-  for (std::size_t i = 0; i < values_.size(); ++i) {
-    const TfSample& u = values_[i];
-    if (std::signbit(u.r) == std::signbit(v.r) && u.r == v.r && std::signbit(u.g) == std::signbit(v.g) &&
-        u.g == v.g && std::signbit(u.b) == std::signbit(v.b) && u.b == v.b && u.tau == v.tau &&
-        std::signbit(u.tau) == std::signbit(v.tau))
-      return static_cast<int>(i);
-  }
+  for (std::size_t i = 0; i < values_.size(); ++i)
+    if (std::memcmp(&values_[i], &v, sizeof v) == 0) return static_cast<int>(i);
   values_.push_back(v);
   return static_cast<int>(values_.size() - 1);
 }

@@ -27,17 +27,27 @@ class TransferFunction {
   TransferFunction(std::vector<TfPoint> points, const std::string& context);
 
   // Value at t (clamped to [0, 1]; a NaN reads as 0). At a step, the value from the right (the
-  // later point). It is on every renderer's hottest path (once or twice per segment).
-  //
-  // A grid cell lying inside one flat piece (or before the first point, or after the last) holds
-  // that piece's value, computed once with this same formula: a piece whose ends are equal gives
-  // the same bits for every t in it (w (b - a) is a zero of fixed sign), so looking it up is exact.
-  // That lookup is inline (forced: a call would cost more than it); the interpolation is not.
-  [[gnu::always_inline]] TfSample Eval(double t) const {
+  // later point). Inline: it is on every renderer's hottest path (once or twice per segment).
+  TfSample Eval(double t) const {
     t = ClampUnit(t);
-    const GridCell& cell = grid_[static_cast<int>(t * kGrid)];
-    if (cell.value >= 0) return values_[cell.value];
-    return Interpolate(cell, t);
+    const int k = LastAtOrBelow(t);  // the interval is [k, k + 1]; at a step, the later point
+    if (k < 0) return points_.front().v;
+    if (k + 1 >= static_cast<int>(points_.size())) return points_.back().v;
+    const TfPoint& a = points_[k];
+    const TfPoint& b = points_[k + 1];
+    const double w = (t - a.t) / (b.t - a.t);  // b.t > t >= a.t, so no division by zero
+    return {a.v.r + w * (b.v.r - a.v.r), a.v.g + w * (b.v.g - a.v.g), a.v.b + w * (b.v.b - a.v.b),
+            a.v.tau + w * (b.v.tau - a.v.tau)};
+  }
+  // Eval's value, looked up first in a table of grid cells that lie inside one flat piece (or
+  // before the first point, or after the last): such a cell holds that piece's value, computed once
+  // with Eval's own formula, and a flat piece gives the same bits for every t in it (w (b - a) is
+  // a zero of fixed sign), so the lookup is exact. Other cells go to Eval. Inline (forced), for a
+  // walk whose transfer function is mostly flat bands (the peer scene); Eval itself is unchanged
+  // for the callers whose functions have none.
+  [[gnu::always_inline]] TfSample EvalFlatCellsFirst(double t) const {
+    const int v = cell_value_[static_cast<int>(ClampUnit(t) * kGrid)];
+    return v >= 0 ? values_[v] : Eval(t);
   }
   // Value at t of the linear piece that contains t_inside (used to evaluate a piece's own ends
   // when t sits exactly on a step).
@@ -56,42 +66,23 @@ class TransferFunction {
   static std::vector<std::string> PresetNames();
 
  private:
-  struct GridCell;
-  // Eval for a cell without one value: the interval of t (from the cell, scanning on when a point
-  // lies inside it), then the linear piece's formula.
-  [[gnu::noinline]] TfSample Interpolate(const GridCell& cell, double t) const {
-    const int k = cell.exact ? cell.k : ScanFrom(cell.k, t);  // the interval is [k, k + 1]; at a step, the later point
-    if (k < 0) return points_.front().v;
-    if (k + 1 >= static_cast<int>(points_.size())) return points_.back().v;
-    const TfPoint& a = points_[k];
-    const TfPoint& b = points_[k + 1];
-    const double w = (t - a.t) / (b.t - a.t);  // b.t > t >= a.t, so no division by zero
-    return {a.v.r + w * (b.v.r - a.v.r), a.v.g + w * (b.v.g - a.v.g), a.v.b + w * (b.v.b - a.v.b),
-            a.v.tau + w * (b.v.tau - a.v.tau)};
-  }
-  // The index in values_ of v (bit for bit), appended if new.
-  int ConstantValue(const TfSample& v);
   // Index of the last control point with p.t <= t, or -1: found from a uniform grid over [0, 1]
   // (kGrid cells, each storing that index at its left end) and a short forward scan, so a lookup
   // is O(1) yet gives exactly what a binary search gives. Integrators evaluate the function twice
   // per segment, which makes this the hottest lookup of every renderer.
-  int LastAtOrBelow(double t) const { return ScanFrom(grid_[static_cast<int>(t * kGrid)].k, t); }
-  // From a cell's stored index (right at its left end), the later points up to t.
-  int ScanFrom(int k, double t) const {
+  int LastAtOrBelow(double t) const {
+    // t is in [0, 1]; a cell's stored index is right at its left end, later points may follow.
+    int k = grid_[static_cast<int>(t * kGrid)];
     const int n = static_cast<int>(points_.size());
     while (k + 1 < n && points_[k + 1].t <= t) ++k;
     return k;
   }
-  // t * kGrid is exact (a power of two), so cell c holds exactly the t in [c, c + 1) / kGrid (the
-  // last cell t = 1 only).
   static constexpr int kGrid = 1024;
-  struct GridCell {
-    int k;       // last point with p.t <= the cell's left end, or -1
-    int value;   // index into values_ when every t of the cell evaluates to one value, else -1
-    bool exact;  // no point strictly inside the cell: k is every t's interval, no scan needed
-  };
-  std::vector<GridCell> grid_;
-  std::vector<TfSample> values_;  // the constant values of cells inside flat pieces
+  std::vector<int> grid_;
+  // EvalFlatCellsFirst: per cell, the index in values_ of the value every t of the cell has, or -1.
+  std::vector<int> cell_value_;
+  std::vector<TfSample> values_;
+  int ConstantValue(const TfSample& v);  // the index of v in values_ (bit for bit), appended if new
   std::vector<TfPoint> points_;
   std::vector<double> breakpoints_;
   double max_tau_ = 0;

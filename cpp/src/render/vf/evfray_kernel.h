@@ -376,8 +376,8 @@ TETCAST_EVF_STEP inline int FCBT(const TetRecord& next, uint32_t cur) {
 
 // RGB: composite the segment from depth z_in to z_in + dz (the chain reuses the last exit's
 // transfer-function value as this entry's).
-template <typename Real>
-TETCAST_EVF_STEP inline void RGB(RayAccumulator& acc, SegmentChain& chain, double length_scale, Real t_in, Real t_out,
+template <typename Real, typename Chain>
+TETCAST_EVF_STEP inline void RGB(RayAccumulator& acc, Chain& chain, double length_scale, Real t_in, Real t_out,
                                  Real dz) {
   if (dz > 0) acc.Add(chain.Segment(t_in, t_out, double(dz) * length_scale));
 }
@@ -727,7 +727,7 @@ class Kernel {
     const TetRecord* const tets = model_.tets.data();
     const Real eps = tol_.bary;
     const DegenerateStrategy strategy = strategy_;
-    SegmentChain chain(frame_->integrator);
+    BasicSegmentChain</*kInlineEnds=*/true> chain(frame_->integrator);
     for (long step = 0;; ++step) {
       if (step >= limit) {
         if (!kPinned) {
