@@ -57,7 +57,8 @@ class PsiIntegrator final : public Integrator {
   // One linear piece from the transfer function's values at its ends (public for renderers that
   // reuse a segment's back value as the next front value; valid when !SplitsAtBreakpoints()).
   // Out of line, as GCC compiled it before CombineInline existed: over a body that is only a call
-  // to an always-inline function it inlined it into Bunyk's and ME-Ray's walks (+0.5% in the gate).
+  // to an always-inline function it inlined it into Bunyk's walk (+0.5% in the gate, though the
+  // gate's scenes use the thesis integrator).
   [[gnu::noinline]] SegmentColor Combine(const TfSample& f, const TfSample& b, double length) const {
     return CombineInline(f, b, length);
   }
