@@ -376,9 +376,10 @@ TETCAST_EVF_STEP inline int FCBT(const TetRecord& next, uint32_t cur) {
 
 // RGB: composite the segment from depth z_in to z_in + dz (the chain reuses the last exit's
 // transfer-function value as this entry's).
-template <typename Real, typename Chain>
-TETCAST_EVF_STEP inline void RGB(RayAccumulator& acc, Chain& chain, double length_scale, Real t_in, Real t_out,
-                                 Real dz) {
+// The chain type is named, not a template parameter: the cache-study's step names match RGB<float>.
+template <typename Real>
+TETCAST_EVF_STEP inline void RGB(RayAccumulator& acc, BasicSegmentChain</*kInlineEnds=*/true>& chain,
+                                 double length_scale, Real t_in, Real t_out, Real dz) {
   if (dz > 0) acc.Add(chain.Segment(t_in, t_out, double(dz) * length_scale));
 }
 
