@@ -301,6 +301,7 @@ template <typename Real>
 // (+e, +e^2), e -> 0, for that decision only (the rasterizer's tie-break, face_raster.h), so the
 // side is the sign of the edge's derivative along that direction; "none" takes the computed
 // signs as they are; "useset" reports the event and lets the walk search the Use-sets.
+//
 // The common step pays only for what decides it: first the three signs alone; if they pick a
 // face j, only the two lines that decided it (the ones next to j) are tested for nearness, and if
 // neither is near, that face is the answer: those two signs are then certain ones, and no earlier
