@@ -39,6 +39,16 @@ class TransferFunction {
     return {a.v.r + w * (b.v.r - a.v.r), a.v.g + w * (b.v.g - a.v.g), a.v.b + w * (b.v.b - a.v.b),
             a.v.tau + w * (b.v.tau - a.v.tau)};
   }
+  // Eval's value, looked up first in a table of grid cells that lie inside one flat piece (or
+  // before the first point, or after the last): such a cell holds that piece's value, computed once
+  // with Eval's own formula, and a flat piece gives the same bits for every t in it (w (b - a) is
+  // a zero of fixed sign), so the lookup is exact. Other cells go to Eval. Inline (forced), for a
+  // walk whose transfer function is mostly flat bands (the peer scene); Eval itself is unchanged
+  // for the callers whose functions have none.
+  [[gnu::always_inline]] TfSample EvalFlatCellsFirst(double t) const {
+    const int v = cell_value_[static_cast<int>(ClampUnit(t) * kGrid)];
+    return v >= 0 ? values_[v] : Eval(t);
+  }
   // Value at t of the linear piece that contains t_inside (used to evaluate a piece's own ends
   // when t sits exactly on a step).
   TfSample EvalOnPiece(double t, double t_inside) const;
@@ -69,6 +79,10 @@ class TransferFunction {
   }
   static constexpr int kGrid = 1024;
   std::vector<int> grid_;
+  // EvalFlatCellsFirst: per cell, the index in values_ of the value every t of the cell has, or -1.
+  std::vector<int> cell_value_;
+  std::vector<TfSample> values_;
+  int ConstantValue(const TfSample& v);  // the index of v in values_ (bit for bit), appended if new
   std::vector<TfPoint> points_;
   std::vector<double> breakpoints_;
   double max_tau_ = 0;
