@@ -99,10 +99,13 @@ def parse_settings(section: Mapping[str, Any] | None) -> PerformanceSettings:
     )
 
 
-# Work splits as the scene key work_split.mode names them; a case variant "tN-tiles" is the tile split.
+# Work splits as the scene key work_split.mode names them; a case variant "tN-tiles" is the tile split,
+# "tN-faces" the visible-face split named, "tN" the renderer's default (visible faces). "-scalar" after
+# any (evfray-fast's scalar walk, simd=off) is a renderer of its own, ALGORITHM@scalar, as the peers
+# stage names it.
 FACES, TILES = "visible-faces", "image-tiles"
 TIME_STEM = re.compile(r"^(?P<dataset>.+)-(?P<size>\d+)$")
-VARIANT = re.compile(r"^t(?P<threads>\d+)(?P<tiles>-tiles)?$")
+VARIANT = re.compile(r"^t(?P<threads>\d+)(?:(?P<tiles>-tiles)|-faces)?(?P<scalar>-scalar)?$")
 
 
 def time_path(results: str, dataset: str, size: int) -> str:
@@ -255,7 +258,14 @@ def bench_rows(path: str) -> dict[tuple[str, int, str], dict[str, Any]]:
         if len(parts) < 4 or parts[0] != "render":
             raise PerformanceInputError(f"{path}: unexpected benchmark name {name!r}")
         variant = VARIANT.match(parts[4]) if len(parts) > 4 else None
-        key = (parts[1], int(variant["threads"]), TILES if variant["tiles"] else FACES) if variant else (parts[1], 1, FACES)
+        if len(parts) > 4 and not variant:
+            raise PerformanceInputError(f"{path}: benchmark {name!r} has a variant {parts[4]!r} this table does not "
+                                        "know (tN, tN-tiles or tN-faces, optionally followed by -scalar)")
+        if variant:
+            algorithm = parts[1] + ("@scalar" if variant["scalar"] else "")
+            key = (algorithm, int(variant["threads"]), TILES if variant["tiles"] else FACES)
+        else:
+            key = (parts[1], 1, FACES)
         if b.get("error_occurred"):
             errors[key] = str(b.get("error_message", "error"))
             continue

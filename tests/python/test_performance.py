@@ -154,6 +154,26 @@ def test_not_benchmark_json_is_an_error_naming_the_file(tmp_path: Path) -> None:
         performance.bench_rows(str(f))
 
 
+def test_every_case_variant_is_its_own_row_and_an_unknown_one_is_an_error(tmp_path: Path) -> None:
+    def case(variant: str, seconds: float) -> dict:
+        run = f"render/evfray-fast/blunt/512/{variant}"
+        return {"name": run, "run_name": run, "run_type": "iteration", "real_time": seconds * 1e3, "time_unit": "ms"}
+
+    f = tmp_path / "blunt-512.json"
+    f.write_text(json.dumps({"benchmarks": [case("t1", 0.1), case("t1-scalar", 0.2), case("t2-faces", 0.3),
+                                            case("t2-tiles", 0.4), case("t2-tiles-scalar", 0.5)]}))
+    rows = performance.bench_rows(str(f))
+    assert rows[("evfray-fast", 1, "visible-faces")]["frame_s"] == pytest.approx(0.1)
+    assert rows[("evfray-fast@scalar", 1, "visible-faces")]["frame_s"] == pytest.approx(0.2)
+    assert rows[("evfray-fast", 2, "visible-faces")]["frame_s"] == pytest.approx(0.3)
+    assert rows[("evfray-fast", 2, "image-tiles")]["frame_s"] == pytest.approx(0.4)
+    assert rows[("evfray-fast@scalar", 2, "image-tiles")]["frame_s"] == pytest.approx(0.5)
+
+    f.write_text(json.dumps({"benchmarks": [case("t2-bands", 0.1)]}))
+    with pytest.raises(performance.PerformanceInputError, match="blunt-512.json.*'t2-bands'"):
+        performance.bench_rows(str(f))
+
+
 def test_bench_command_holds_every_algorithm_and_interleaves() -> None:
     cmd = performance.bench_command("tb", SETTINGS, "m.tcm", 512, "out.json")
     # Every thread count in one process, so a speedup is a ratio from one run.
