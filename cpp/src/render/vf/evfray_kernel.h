@@ -489,9 +489,7 @@ class Kernel {
   void BeginFrame(const FrameInput& frame) {
     frame_ = &frame;
     TransformVertices(*model_.mesh, frame, model_.vert_list);
-    Real depth_extent = 0;
-    for (const auto& v : model_.vert_list) depth_extent = std::max(depth_extent, std::abs(v.z));
-    tol_ = MakeTolerances<Real>(options_, depth_extent);
+    tol_ = MakeTolerances<Real>(options_, DepthExtent(model_.vert_list));
     width_ = frame.view.width;
     height_ = frame.view.height;
     // The thesis's test: a boundary face is visible when the depth at which its plane meets the
